@@ -1,0 +1,37 @@
+#pragma once
+// Shared pieces of the vslsph subcommands: exit codes, thread control,
+// frame ranges and progress reporting.
+
+#include <CLI/CLI.hpp>
+
+#include <functional>
+#include <memory>
+#include <string>
+
+#include "sim/progress.h"
+
+namespace vslsph::cli {
+
+enum ExitCode { kOk = 0, kRuntimeError = 1, kUsageError = 2 };
+
+/// A registered subcommand and its action, run after parsing; the action
+/// returns an ExitCode.
+struct Command {
+  CLI::App* app = nullptr;
+  std::function<int()> action;
+};
+
+/// Limits OpenMP and TBB to n threads (n <= 0: all cores).
+void set_threads(int n);
+
+/// Parses "A-B" or "A" into [first, last]; throws CLI::ValidationError.
+void parse_frame_range(const std::string& text, int* first, int* last);
+
+/// A carriage-return progress line on a terminal, plain log lines otherwise.
+std::unique_ptr<Progress> make_console_progress();
+
+// Each subcommand registers itself and returns its action.
+Command add_check_command(CLI::App& app);
+Command add_simulate_command(CLI::App& app);
+
+}  // namespace vslsph::cli

@@ -1,0 +1,46 @@
+// vslsph: scene file -> simulation -> particle frames -> surfaces -> renders -> video.
+#include <fmt/format.h>
+
+#include <exception>
+
+#include "apps/cli.h"
+#include "sim/json_reader.h"
+
+int main(int argc, char** argv) {
+  using namespace vslsph;
+  CLI::App app{"vslsph: SPH fluid animation with variable smoothing length (VSLSPH, Li et al. 2023), "
+               "baseline solvers, OpenVDB surfaces and headless rendering."};
+  app.set_version_flag("--version", std::string("vslsph ") + VSLSPH_VERSION);
+  app.require_subcommand(1);
+  const std::vector<cli::Command> commands = {
+      cli::add_check_command(app),
+      cli::add_simulate_command(app),
+  };
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);
+    return cli::kUsageError;
+  }
+  try {
+    for (const cli::Command& command : commands)
+      if (command.app->parsed()) return command.action();
+  } catch (const InputError& e) {
+    fmt::print(stderr, "error: {}\n", e.what());
+    return cli::kUsageError;
+  } catch (const CLI::ValidationError& e) {
+    fmt::print(stderr, "error: {}\n", e.what());
+    return cli::kUsageError;
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "error: {}\n", e.what());
+    return cli::kRuntimeError;
+  }
+  return cli::kUsageError;
+}

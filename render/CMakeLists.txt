@@ -1,0 +1,1 @@
+# render: Embree ray tracing, OSMesa previews, video assembly.

@@ -1,0 +1,181 @@
+// The only translation unit of sim/ that includes OpenVDB: particle frames as
+// VDB Points (what Houdini's File SOP and OpenVDB tools read).
+#include <openvdb/openvdb.h>
+#include <openvdb/points/PointAttribute.h>
+#include <openvdb/points/PointConversion.h>
+#include <openvdb/points/PointCount.h>
+
+#include <algorithm>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <mutex>
+#include <stdexcept>
+
+#include "sim/io/atomic_file.h"
+#include "sim/io/particle_frame.h"
+
+namespace vslsph {
+namespace {
+
+using openvdb::Vec3f;
+namespace vp = openvdb::points;
+
+void init_openvdb() {
+  static std::once_flag once;
+  std::call_once(once, [] { openvdb::initialize(); });
+}
+
+// Adapter over our storage for OpenVDB's point conversion (no copy).
+template <typename T, typename Stored>
+class Wrapper {
+ public:
+  using PosType = T;
+  using value_type = T;
+  explicit Wrapper(const std::vector<Stored>& data) : data_(data) {}
+  std::size_t size() const { return data_.size(); }
+  void getPos(std::size_t n, T& xyz) const { get(n, xyz); }
+  void get(T& value, std::size_t n) const { get(n, value); }
+  void get(T& value, std::size_t n, openvdb::Index) const { get(n, value); }
+
+ private:
+  void get(std::size_t n, T& out) const {
+    if constexpr (std::is_same_v<Stored, std::array<float, 3>>) {
+      out = T(data_[n][0], data_[n][1], data_[n][2]);
+    } else {
+      out = T(data_[n]);
+    }
+  }
+  const std::vector<Stored>& data_;
+};
+
+template <typename T, typename Stored>
+void add_attribute(vp::PointDataGrid& grid, const openvdb::tools::PointIndexGrid& index, const char* name,
+                   const std::vector<Stored>& values) {
+  if (values.empty()) return;
+  vp::appendAttribute<T>(grid.tree(), name);
+  Wrapper<T, Stored> wrapper(values);
+  vp::populateAttribute<vp::PointDataTree, openvdb::tools::PointIndexTree, Wrapper<T, Stored>>(
+      grid.tree(), index.tree(), name, wrapper);
+}
+
+}  // namespace
+
+void write_particle_frame_vdb(const std::string& path, const ParticleFrame& frame) {
+  init_openvdb();
+  Wrapper<openvdb::Vec3R, std::array<float, 3>> positions(frame.position);
+  // About 8 points per voxel: OpenVDB's own heuristic for point grids.
+  float voxel = frame.size() > 8 ? vp::computeVoxelSize(positions, 8) : 1.0f;
+  if (!(voxel > 0)) voxel = 1.0f;
+  auto transform = openvdb::math::Transform::createLinearTransform(voxel);
+  auto index = openvdb::tools::createPointIndexGrid<openvdb::tools::PointIndexGrid>(positions, *transform);
+  auto grid = vp::createPointDataGrid<vp::NullCodec, vp::PointDataGrid>(*index, positions, *transform);
+  add_attribute<Vec3f>(*grid, *index, "v", frame.velocity);
+  add_attribute<float>(*grid, *index, "pscale", frame.pscale);
+  add_attribute<float>(*grid, *index, "h", frame.h);
+  add_attribute<float>(*grid, *index, "density", frame.density);
+  add_attribute<std::int32_t>(*grid, *index, "neighbors", frame.neighbors);
+  add_attribute<std::int32_t>(*grid, *index, "id", frame.id);
+  grid->setName("points");
+  grid->insertMeta("time", openvdb::DoubleMetadata(frame.time_s));
+  grid->insertMeta("dimension", openvdb::Int32Metadata(frame.dimension));
+
+  const std::string tmp = temporary_path(path);
+  try {
+    openvdb::io::File file(tmp);
+    file.write(openvdb::GridCPtrVec{grid});
+    file.close();
+  } catch (const openvdb::Exception& e) {
+    std::filesystem::remove(tmp);
+    throw std::runtime_error(path + ": cannot write the VDB file: " + e.what());
+  }
+  commit_temporary(tmp, path);
+}
+
+ParticleFrame read_particle_frame_vdb(const std::string& path) {
+  init_openvdb();
+  if (!std::filesystem::exists(path)) throw std::runtime_error(path + ": no such particle file");
+  ParticleFrame frame;
+  vp::PointDataGrid::Ptr grid;
+  try {
+    openvdb::io::File file(path);
+    file.open();
+    openvdb::GridBase::Ptr base;
+    for (auto it = file.beginName(); it != file.endName(); ++it) {
+      openvdb::GridBase::Ptr g = file.readGrid(it.gridName());
+      if (g->isType<vp::PointDataGrid>()) {
+        base = g;
+        break;
+      }
+    }
+    file.close();
+    if (!base) throw std::runtime_error(path + ": holds no VDB Points grid");
+    grid = openvdb::gridPtrCast<vp::PointDataGrid>(base);
+  } catch (const openvdb::Exception& e) {
+    throw std::runtime_error(path + ": cannot read the VDB file: " + e.what());
+  }
+  if (auto t = grid->getMetadata<openvdb::DoubleMetadata>("time")) frame.time_s = t->value();
+  if (auto d = grid->getMetadata<openvdb::Int32Metadata>("dimension")) frame.dimension = d->value();
+
+  const auto leaf0 = grid->tree().cbeginLeaf();
+  if (!leaf0) return frame;
+  const vp::AttributeSet::Descriptor& desc = leaf0->attributeSet().descriptor();
+  auto has = [&](const char* name) { return desc.find(name) != vp::AttributeSet::INVALID_POS; };
+  const bool has_v = has("v"), has_pscale = has("pscale"), has_h = has("h"), has_density = has("density"),
+             has_neighbors = has("neighbors"), has_id = has("id");
+  for (auto leaf = grid->tree().cbeginLeaf(); leaf; ++leaf) {
+    vp::AttributeHandle<Vec3f> p(leaf->constAttributeArray("P"));
+    std::unique_ptr<vp::AttributeHandle<Vec3f>> v;
+    std::unique_ptr<vp::AttributeHandle<float>> ps, h, rho;
+    std::unique_ptr<vp::AttributeHandle<std::int32_t>> nb, id;
+    if (has_v) v = std::make_unique<vp::AttributeHandle<Vec3f>>(leaf->constAttributeArray("v"));
+    if (has_pscale) ps = std::make_unique<vp::AttributeHandle<float>>(leaf->constAttributeArray("pscale"));
+    if (has_h) h = std::make_unique<vp::AttributeHandle<float>>(leaf->constAttributeArray("h"));
+    if (has_density) rho = std::make_unique<vp::AttributeHandle<float>>(leaf->constAttributeArray("density"));
+    if (has_neighbors)
+      nb = std::make_unique<vp::AttributeHandle<std::int32_t>>(leaf->constAttributeArray("neighbors"));
+    if (has_id) id = std::make_unique<vp::AttributeHandle<std::int32_t>>(leaf->constAttributeArray("id"));
+    for (auto it = leaf->beginIndexOn(); it; ++it) {
+      const openvdb::Vec3d world = grid->transform().indexToWorld(p.get(*it) + it.getCoord().asVec3d());
+      frame.position.push_back({float(world.x()), float(world.y()), float(world.z())});
+      if (v) {
+        const Vec3f vel = v->get(*it);
+        frame.velocity.push_back({vel.x(), vel.y(), vel.z()});
+      }
+      if (ps) frame.pscale.push_back(ps->get(*it));
+      if (h) frame.h.push_back(h->get(*it));
+      if (rho) frame.density.push_back(rho->get(*it));
+      if (nb) frame.neighbors.push_back(nb->get(*it));
+      if (id) frame.id.push_back(id->get(*it));
+    }
+  }
+  return frame;
+}
+
+void write_particle_frame_ply(const std::string& path, const ParticleFrame& frame, bool z_up) {
+  write_file_atomically(path, [&](std::ostream& out) {
+    out << "ply\nformat binary_little_endian 1.0\ncomment vslsph particles, metres, "
+        << (z_up ? "Z up" : "Y up") << "\nelement vertex " << frame.size()
+        << "\nproperty float x\nproperty float y\nproperty float z\n"
+           "property float vx\nproperty float vy\nproperty float vz\n"
+           "property float pscale\nproperty float h\nproperty float density\nproperty int neighbors\n"
+           "end_header\n";
+    for (std::size_t i = 0; i < frame.size(); ++i) {
+      std::array<float, 3> p = frame.position[i];
+      std::array<float, 3> v = frame.velocity.empty() ? std::array<float, 3>{0, 0, 0} : frame.velocity[i];
+      if (z_up) {  // (x, y, z) Y-up -> (x, -z, y) Z-up: a +90 degree rotation about X
+        p = {p[0], -p[2], p[1]};
+        v = {v[0], -v[2], v[1]};
+      }
+      float rest[3] = {frame.pscale.empty() ? 0.f : frame.pscale[i], frame.h.empty() ? 0.f : frame.h[i],
+                       frame.density.empty() ? 0.f : frame.density[i]};
+      const std::int32_t nb = frame.neighbors.empty() ? 0 : frame.neighbors[i];
+      out.write(reinterpret_cast<const char*>(p.data()), 12);
+      out.write(reinterpret_cast<const char*>(v.data()), 12);
+      out.write(reinterpret_cast<const char*>(rest), 12);
+      out.write(reinterpret_cast<const char*>(&nb), 4);
+    }
+  });
+}
+
+}  // namespace vslsph

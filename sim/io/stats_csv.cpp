@@ -1,0 +1,46 @@
+#include "sim/io/stats_csv.h"
+
+#include <fmt/format.h>
+
+#include <fstream>
+
+#include "sim/io/atomic_file.h"
+
+namespace vslsph {
+
+std::string stats_csv_header() {
+  return "frame,time,steps,dt_mean,dt_max,wall_s,ns_s,neighbors_mean,neighbors_min,neighbors_max,"
+         "neighbors_var,density_err_mean,density_err_max,h_min,h_mean,h_max,particles,kinetic_energy,"
+         "solver_iterations,removed";
+}
+
+std::string stats_csv_row(const FrameStats& s) {
+  return fmt::format("{},{:.9g},{},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{},{},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},"
+                     "{:.6g},{},{:.9g},{:.4g},{}",
+                     s.frame, s.time_s, s.steps, s.dt_mean_s, s.dt_max_s, s.wall_s, s.ns_s, s.neighbors_mean,
+                     s.neighbors_min, s.neighbors_max, s.neighbors_var, s.density_err_mean, s.density_err_max,
+                     s.h_min, s.h_mean, s.h_max, s.particles, s.kinetic_energy, s.solver_iterations, s.removed);
+}
+
+std::vector<std::pair<int, std::string>> read_stats_rows(const std::string& path) {
+  std::vector<std::pair<int, std::string>> rows;
+  std::ifstream in(path);
+  std::string line;
+  if (!std::getline(in, line) || line != stats_csv_header()) return rows;
+  while (std::getline(in, line)) {
+    try {
+      rows.emplace_back(std::stoi(line.substr(0, line.find(','))), line);
+    } catch (...) {
+    }
+  }
+  return rows;
+}
+
+void write_stats_csv(const std::string& path, const std::vector<std::pair<int, std::string>>& rows) {
+  write_file_atomically(path, [&](std::ostream& out) {
+    out << stats_csv_header() << '\n';
+    for (const auto& r : rows) out << r.second << '\n';
+  });
+}
+
+}  // namespace vslsph

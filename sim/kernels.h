@@ -1,0 +1,131 @@
+#pragma once
+// SPH smoothing kernels on a compact support of radius h (the paper's
+// "smoothing length": W(r, h) = 0 for r >= h), templated on the dimension.
+//
+// Cubic spline: Monaghan's M4 in the normalisation used by SPlisHSPlasH
+// (Koschier et al. 2019, Eq. 4). Wendland C2: Wendland 1995, with the 2D and
+// 3D constants of Dehnen & Aly 2012. Both integrate to 1 over the support.
+//
+// Variable h: the pair kernels average the two particles' kernels, as in
+// Li et al. 2023, Eq. 17-18, W_ij = (W(x_ij, h_i) + W(x_ij, h_j)) / 2, so that
+// every pair interaction is symmetric and forces are equal and opposite.
+
+#include <algorithm>
+#include <cmath>
+#include <string_view>
+
+#include "sim/types.h"
+
+namespace vslsph {
+
+enum class KernelKind { kCubicSpline, kWendlandC2 };
+
+/// Parses "cubic_spline" or "wendland_c2"; returns false for anything else.
+bool parse_kernel_kind(std::string_view name, KernelKind* out);
+const char* kernel_kind_name(KernelKind kind);
+
+template <int D>
+class Kernel {
+ public:
+  explicit Kernel(KernelKind kind = KernelKind::kCubicSpline) : kind_(kind) {}
+  KernelKind kind() const { return kind_; }
+
+  /// W(r, h) in 1/m^D, r >= 0 the distance, h > 0 the support radius.
+  Real value(Real r, Real h) const {
+    const Real q = r / h;
+    if (q >= Real(1)) return Real(0);
+    const Real k = norm(h);
+    if (kind_ == KernelKind::kCubicSpline) {
+      if (q <= Real(0.5)) return k * (Real(6) * q * q * (q - Real(1)) + Real(1));
+      const Real f = Real(1) - q;
+      return k * Real(2) * f * f * f;
+    }
+    const Real f = Real(1) - q;
+    const Real f2 = f * f;
+    return k * f2 * f2 * (Real(1) + Real(4) * q);
+  }
+
+  /// dW/dr in 1/m^(D+1).
+  Real derivative(Real r, Real h) const {
+    const Real q = r / h;
+    if (q >= Real(1)) return Real(0);
+    const Real k = norm(h) / h;
+    if (kind_ == KernelKind::kCubicSpline) {
+      if (q <= Real(0.5)) return k * q * (Real(18) * q - Real(12));
+      const Real f = Real(1) - q;
+      return -k * Real(6) * f * f;
+    }
+    const Real f = Real(1) - q;
+    return -k * Real(20) * q * f * f * f;
+  }
+
+  /// Laplacian of W, d2W/dr2 + (D-1)/r dW/dr, in 1/m^(D+2). Negative near the
+  /// centre for both kernels: use the Brookshaw-style operator for viscosity.
+  Real laplacian(Real r, Real h) const {
+    const Real q = r / h;
+    if (q >= Real(1)) return Real(0);
+    const Real k = norm(h) / (h * h);
+    Real d2, d1_over_q;  // in units of k: d2W/dq2 and (dW/dq)/q
+    if (kind_ == KernelKind::kCubicSpline) {
+      if (q <= Real(0.5)) {
+        d2 = Real(36) * q - Real(12);
+        d1_over_q = Real(18) * q - Real(12);
+      } else {
+        const Real f = Real(1) - q;
+        d2 = Real(12) * f;
+        d1_over_q = -Real(6) * f * f / q;
+      }
+    } else {
+      const Real f = Real(1) - q;
+      d2 = Real(20) * f * f * (Real(4) * q - Real(1));
+      d1_over_q = -Real(20) * f * f * f;
+    }
+    return k * (d2 + Real(D - 1) * d1_over_q);
+  }
+
+  /// grad W(x, h) for x = x_i - x_j with |x| = r, in 1/m^(D+1).
+  Vec<D> gradient(const Vec<D>& x, Real r, Real h) const {
+    if (r <= Real(0) || r >= h) return Vec<D>::Zero();
+    return (derivative(r, h) / r) * x;
+  }
+
+  /// W at r = 0: the particle's own contribution to its density.
+  Real self_value(Real h) const { return value(Real(0), h); }
+
+  // Pair kernels for variable h (Li et al. 2023, Eq. 17-18). The two radii
+  // are taken in a fixed order so that (i, j) and (j, i) evaluate the same
+  // floating-point expression: pair forces are then exactly opposite.
+  Real pair_value(Real r, Real hi, Real hj) const {
+    if (hi == hj) return value(r, hi);
+    const auto [a, b] = std::minmax(hi, hj);
+    return Real(0.5) * (value(r, a) + value(r, b));
+  }
+  Vec<D> pair_gradient(const Vec<D>& x, Real r, Real hi, Real hj) const {
+    if (r <= Real(0)) return Vec<D>::Zero();
+    return (pair_derivative(r, hi, hj) / r) * x;
+  }
+  Real pair_derivative(Real r, Real hi, Real hj) const {
+    if (hi == hj) return derivative(r, hi);
+    const auto [a, b] = std::minmax(hi, hj);
+    return Real(0.5) * (derivative(r, a) + derivative(r, b));
+  }
+  Real pair_laplacian(Real r, Real hi, Real hj) const {
+    if (hi == hj) return laplacian(r, hi);
+    const auto [a, b] = std::minmax(hi, hj);
+    return Real(0.5) * (laplacian(r, a) + laplacian(r, b));
+  }
+
+ private:
+  /// Normalisation constant sigma_D / h^D.
+  Real norm(Real h) const {
+    Real hd = h;
+    for (int i = 1; i < D; ++i) hd *= h;
+    if (kind_ == KernelKind::kCubicSpline)
+      return (D == 2 ? Real(40) / (Real(7) * kPi) : Real(8) / kPi) / hd;
+    return (D == 2 ? Real(7) / kPi : Real(21) / (Real(2) * kPi)) / hd;
+  }
+
+  KernelKind kind_;
+};
+
+}  // namespace vslsph

@@ -1,0 +1,136 @@
+#include "sim/neighbor_search.h"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace vslsph {
+
+template <int D>
+void CellGrid<D>::build(const VecArray<D>& x, const std::vector<Real>& h, Real min_cell_size) {
+  const std::size_t n = x.size();
+  sorted_.resize(n);
+  xs_.resize(n);
+  hs_.resize(n);
+  cell_of_.resize(n);
+  max_h_ = 0;
+  if (n == 0) {
+    cell_start_.assign(2, 0);
+    dims_.setOnes();
+    return;
+  }
+  Vec<D> lo = x[0], hi = x[0];
+  Real max_h = 0;
+  bool finite = true;
+  for (std::size_t i = 0; i < n; ++i) {
+    finite = finite && x[i].allFinite();
+    lo = lo.cwiseMin(x[i]);
+    hi = hi.cwiseMax(x[i]);
+    max_h = std::max(max_h, h[i]);
+  }
+  if (!finite) throw std::runtime_error("neighbour search: a particle position is not finite (NaN or inf)");
+  max_h_ = max_h;
+  cell_size_ = std::max({max_h, min_cell_size, Real(1e-9)});
+  // A dense grid over a far-flung set would be huge: grow the cells until the
+  // grid has at most a few cells per point. Queries stay correct for any edge.
+  for (;;) {
+    double cells = 1;
+    for (int d = 0; d < D; ++d) cells *= std::floor((hi[d] - lo[d]) / cell_size_) + 1;
+    if (cells <= 4.0 * double(n) + 4096.0) break;
+    cell_size_ *= 2;
+  }
+  origin_ = lo;
+  std::size_t cells = 1;
+  for (int d = 0; d < D; ++d) {
+    dims_[d] = long(std::floor((hi[d] - lo[d]) / cell_size_)) + 1;
+    cells *= std::size_t(dims_[d]);
+  }
+  cell_start_.assign(cells + 1, 0);
+  const Real inv = Real(1) / cell_size_;
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    std::size_t c = 0;
+    for (int d = D - 1; d >= 0; --d) {
+      long k = long((x[i][d] - origin_[d]) * inv);
+      k = std::min(std::max(k, 0L), dims_[d] - 1);
+      c = c * std::size_t(dims_[d]) + std::size_t(k);
+    }
+    cell_of_[i] = Index(c);
+  }
+  for (std::size_t i = 0; i < n; ++i) ++cell_start_[cell_of_[i] + 1];
+  for (std::size_t c = 0; c < cells; ++c) cell_start_[c + 1] += cell_start_[c];
+  // Stable scatter: within a cell, particles keep their storage order.
+  std::vector<Index> fill(cell_start_.begin(), cell_start_.end() - 1);
+  for (std::size_t i = 0; i < n; ++i) sorted_[fill[cell_of_[i]]++] = Index(i);
+#pragma omp parallel for schedule(static)
+  for (std::size_t k = 0; k < n; ++k) {
+    xs_[k] = x[sorted_[k]];
+    hs_[k] = h[sorted_[k]];
+  }
+}
+
+template <int D>
+void NeighborSearch<D>::find(const VecArray<D>& xa, const std::vector<Real>& ha, const CellGrid<D>& grid_b,
+                             bool same_set, NeighborLists* out) {
+  const std::size_t n = xa.size();
+  out->offset.assign(n + 1, 0);
+  const int max_threads = omp_get_max_threads();
+  if (int(thread_buffers_.size()) < max_threads) thread_buffers_.resize(max_threads);
+  int used_threads = 1;
+#pragma omp parallel
+  {
+    const int t = omp_get_thread_num();
+    const int nt = omp_get_num_threads();
+#pragma omp single
+    used_threads = nt;
+    const std::size_t begin = n * std::size_t(t) / std::size_t(nt);
+    const std::size_t end = n * std::size_t(t + 1) / std::size_t(nt);
+    std::vector<Index>& buf = thread_buffers_[t];
+    buf.clear();
+    for (std::size_t i = begin; i < end; ++i) {
+      const std::size_t before = buf.size();
+      grid_b.for_each_near(xa[i], ha[i], [&](Index j, const Vec<D>&, Real) {
+        if (!(same_set && j == Index(i))) buf.push_back(j);
+      });
+      out->offset[i + 1] = Index(buf.size() - before);
+    }
+  }
+  for (std::size_t i = 0; i < n; ++i) out->offset[i + 1] += out->offset[i];
+  out->index.resize(out->offset[n]);
+#pragma omp parallel num_threads(used_threads)
+  {
+    const int t = omp_get_thread_num();
+    const int nt = omp_get_num_threads();
+    const std::size_t begin = n * std::size_t(t) / std::size_t(nt);
+    const std::vector<Index>& buf = thread_buffers_[t];
+    std::copy(buf.begin(), buf.end(), out->index.begin() + out->offset[begin]);
+  }
+}
+
+template <int D>
+void find_neighbors_brute_force(const VecArray<D>& xa, const std::vector<Real>& ha, const VecArray<D>& xb,
+                                const std::vector<Real>& hb, bool same_set, NeighborLists* out) {
+  out->offset.assign(xa.size() + 1, 0);
+  out->index.clear();
+  for (std::size_t i = 0; i < xa.size(); ++i) {
+    for (std::size_t j = 0; j < xb.size(); ++j) {
+      if (same_set && i == j) continue;
+      const Real r = std::max(ha[i], hb[j]);
+      if ((xa[i] - xb[j]).squaredNorm() < r * r) out->index.push_back(Index(j));
+    }
+    out->offset[i + 1] = Index(out->index.size());
+  }
+}
+
+template class CellGrid<2>;
+template class CellGrid<3>;
+template class NeighborSearch<2>;
+template class NeighborSearch<3>;
+template void find_neighbors_brute_force<2>(const VecArray<2>&, const std::vector<Real>&, const VecArray<2>&,
+                                            const std::vector<Real>&, bool, NeighborLists*);
+template void find_neighbors_brute_force<3>(const VecArray<3>&, const std::vector<Real>&, const VecArray<3>&,
+                                            const std::vector<Real>&, bool, NeighborLists*);
+
+}  // namespace vslsph

@@ -1,0 +1,116 @@
+#pragma once
+// Neighbour search for particles that each carry their own support radius.
+//
+// Two particles i, j are neighbours iff |x_i - x_j| < max(h_i, h_j) (Li et al.
+// 2023, "Symmetrical forces"): the relation is symmetric, so pair forces built
+// on it are equal and opposite. The paper calls grid search "not applicable" to
+// variable h; it is, with the reach of each query set to max(h_i, max_j h_j):
+// particles are counting-sorted into a uniform grid whose cell edge is the
+// largest support in the set, so a query visits at most 3^D cells, and each
+// row of cells along x is one contiguous run of the sorted copy of positions.
+//
+// Lists are stored as CSR (offsets + indices), built in one parallel pass with
+// per-thread buffers; the order is deterministic for a fixed thread count.
+
+#include <vector>
+
+#include "sim/types.h"
+
+namespace vslsph {
+
+/// Compressed neighbour lists: the neighbours of i are index[offset[i] .. offset[i+1]).
+struct NeighborLists {
+  std::vector<Index> offset{0};
+  std::vector<Index> index;
+
+  std::size_t size() const { return offset.size() - 1; }
+  Index count(std::size_t i) const { return offset[i + 1] - offset[i]; }
+  const Index* begin(std::size_t i) const { return index.data() + offset[i]; }
+  const Index* end(std::size_t i) const { return index.data() + offset[i + 1]; }
+  std::size_t total() const { return index.size(); }
+};
+
+/// Points counting-sorted into a dense uniform grid over their bounding box.
+/// Keeps sorted copies of the positions and radii so queries stream memory.
+template <int D>
+class CellGrid {
+ public:
+  /// Sorts x into cells of edge max(min_cell_size, max h). Throws
+  /// std::runtime_error if a position is not finite.
+  void build(const VecArray<D>& x, const std::vector<Real>& h, Real min_cell_size = 0);
+
+  std::size_t size() const { return sorted_.size(); }
+  Real cell_size() const { return cell_size_; }
+  Real max_radius() const { return max_h_; }
+  /// sorted()[k] is the particle stored at sorted position k.
+  const std::vector<Index>& sorted() const { return sorted_; }
+
+  /// Calls visit(j, x - x_j, |x - x_j|^2) for every point j with |x - x_j| < max(r, h_j).
+  template <typename Visit>
+  void for_each_near(const Vec<D>& x, Real r, Visit&& visit) const;
+
+ private:
+  Vec<D> origin_ = Vec<D>::Zero();
+  Real cell_size_ = 1;
+  Real max_h_ = 0;
+  Eigen::Matrix<long, D, 1> dims_ = Eigen::Matrix<long, D, 1>::Ones();
+  std::vector<Index> cell_start_;  // dense, size cells + 1
+  std::vector<Index> sorted_;
+  std::vector<Index> cell_of_;     // scratch
+  VecArray<D> xs_;                 // positions in sorted order
+  std::vector<Real> hs_;           // radii in sorted order
+};
+
+/// Owns the grids and buffers reused from step to step.
+template <int D>
+class NeighborSearch {
+ public:
+  /// Neighbours of each point a in the set of points b: |x_a - x_b| < max(h_a, h_b).
+  /// With `same_set`, a point is not its own neighbour.
+  void find(const VecArray<D>& xa, const std::vector<Real>& ha, const CellGrid<D>& grid_b,
+            bool same_set, NeighborLists* out);
+
+ private:
+  std::vector<std::vector<Index>> thread_buffers_;
+};
+
+/// Brute-force O(N M) reference of NeighborSearch::find, for tests.
+template <int D>
+void find_neighbors_brute_force(const VecArray<D>& xa, const std::vector<Real>& ha, const VecArray<D>& xb,
+                                const std::vector<Real>& hb, bool same_set, NeighborLists* out);
+
+// ---------------------------------------------------------------------------
+
+template <int D>
+template <typename Visit>
+void CellGrid<D>::for_each_near(const Vec<D>& x, Real r, Visit&& visit) const {
+  if (sorted_.empty()) return;
+  const Real reach = r > max_h_ ? r : max_h_;
+  Eigen::Matrix<long, D, 1> lo, hi;
+  for (int d = 0; d < D; ++d) {
+    const Real a = (x[d] - reach - origin_[d]) / cell_size_;
+    const Real b = (x[d] + reach - origin_[d]) / cell_size_;
+    if (b < 0 || a >= Real(dims_[d])) return;  // query entirely outside the grid
+    lo[d] = a < 0 ? 0 : long(a);
+    hi[d] = b >= Real(dims_[d]) ? dims_[d] - 1 : long(b);
+  }
+  const Real r2 = r * r;
+  auto scan_row = [&](long row_base) {
+    const Index kb = cell_start_[row_base + lo[0]];
+    const Index ke = cell_start_[row_base + hi[0] + 1];
+    for (Index k = kb; k < ke; ++k) {
+      const Vec<D> dx = x - xs_[k];
+      const Real d2 = dx.squaredNorm();
+      const Real hk = hs_[k];
+      if (d2 < r2 || d2 < hk * hk) visit(sorted_[k], dx, d2);
+    }
+  };
+  if constexpr (D == 2) {
+    for (long cy = lo[1]; cy <= hi[1]; ++cy) scan_row(cy * dims_[0]);
+  } else {
+    for (long cz = lo[2]; cz <= hi[2]; ++cz)
+      for (long cy = lo[1]; cy <= hi[1]; ++cy) scan_row((cz * dims_[1] + cy) * dims_[0]);
+  }
+}
+
+}  // namespace vslsph

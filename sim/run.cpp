@@ -1,0 +1,153 @@
+#include "sim/run.h"
+
+#include <fmt/format.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <stdexcept>
+
+#include "sim/io/atomic_file.h"
+#include "sim/io/particle_frame.h"
+#include "sim/io/stats_csv.h"
+#include "sim/json_reader.h"
+#include "sim/simulation.h"
+
+namespace vslsph {
+namespace fs = std::filesystem;
+
+std::string default_output_dir(const std::string& scene_name) { return (fs::path("out") / scene_name).string(); }
+
+std::string frame_path(const std::string& dir, const std::string& stem, int frame, const std::string& ext) {
+  return (fs::path(dir) / fmt::format("{}_{:04d}.{}", stem, frame, ext)).string();
+}
+
+namespace {
+
+template <int D>
+ParticleFrame make_frame(const Simulation<D>& sim) {
+  const World<D>& w = sim.world();
+  const FluidParticles<D>& f = w.fluid;
+  ParticleFrame frame;
+  frame.time_s = w.time_s;
+  frame.dimension = D;
+  const std::size_t n = f.size();
+  const bool lists = w.fluid_neighbors.size() == n && w.boundary_neighbors.size() == n;
+  frame.position.resize(n);
+  frame.velocity.resize(n);
+  frame.pscale.resize(n);
+  frame.h.resize(n);
+  frame.density.resize(n);
+  frame.neighbors.resize(n);
+  frame.id.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    for (int d = 0; d < 3; ++d) {
+      frame.position[i][d] = d < D ? float(f.x[i][d]) : 0.f;
+      frame.velocity[i][d] = d < D ? float(f.v[i][d]) : 0.f;
+    }
+    frame.pscale[i] = float(w.particle_radius * f.h[i] / f.h0[i]);
+    frame.h[i] = float(f.h[i]);
+    frame.density[i] = float(f.rho[i]);
+    frame.neighbors[i] = lists ? std::int32_t(w.fluid_neighbors.count(i) + w.boundary_neighbors.count(i)) : 0;
+    frame.id[i] = std::int32_t(f.id[i]);
+  }
+  return frame;
+}
+
+template <int D>
+SimulateSummary run(const Scene& scene, const SimulateOptions& opt, Progress* progress) {
+  SimulateSummary summary;
+  const auto start = std::chrono::steady_clock::now();
+  const std::string dir = opt.out_dir.empty() ? default_output_dir(scene.name) : opt.out_dir;
+  const int frames = scene.frame_count();
+  const int last = opt.last_frame < 0 ? frames : opt.last_frame;
+  if (last > frames || opt.first_frame < 1 || opt.first_frame > last)
+    throw InputError(scene.file, "--frames",
+                     fmt::format("expected a range within 1-{} (the scene's frames), got {}-{}", frames,
+                                 opt.first_frame, last));
+  auto sim = std::make_unique<Simulation<D>>(scene, opt.solver);
+  const std::string ckpt_dir = (fs::path(dir) / "checkpoint").string();
+  const std::string part_dir = (fs::path(dir) / "particles").string();
+
+  // Resume from the newest usable checkpoint; with --force, from one before the range.
+  const int newest_allowed = opt.force ? opt.first_frame - 1 : last;
+  for (int k = newest_allowed; k >= 1; --k) {
+    const std::string path = frame_path(ckpt_dir, "state", k, "bin");
+    if (!fs::exists(path)) continue;
+    std::ifstream in(path, std::ios::binary);
+    try {
+      sim->load_checkpoint(in);
+      summary.resumed_from = k;
+    } catch (const std::runtime_error& e) {
+      if (!opt.force)
+        throw std::runtime_error(path + ": " + e.what() +
+                                 " (rerun with --force to recompute, or choose another --out)");
+      sim = std::make_unique<Simulation<D>>(scene, opt.solver);  // stale: recompute from the start
+    }
+    break;
+  }
+  if (summary.resumed_from >= last) {
+    summary.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    return summary;  // every requested frame is complete
+  }
+
+  const std::string stats_path = (fs::path(dir) / "stats.csv").string();
+  std::map<int, std::string> rows;
+  for (auto& [frame, line] : read_stats_rows(stats_path)) rows[frame] = line;
+
+  for (int frame = summary.resumed_from + 1; frame <= last; ++frame) {
+    FrameAccumulator acc;
+    sim->advance_to(Real(frame) / scene.time.fps, &acc, progress);
+    summary.steps += acc.steps;
+    if (progress && progress->cancelled()) {
+      summary.cancelled = true;
+      break;
+    }
+    const FrameStats stats = sim->frame_stats(frame, acc);
+    const std::string vdb = frame_path(part_dir, "particles", frame, "vdb");
+    if (frame >= opt.first_frame || !fs::exists(vdb)) {
+      const ParticleFrame pf = make_frame(*sim);
+      write_particle_frame_vdb(vdb, pf);
+      if (opt.ply) write_particle_frame_ply(frame_path(part_dir, "particles", frame, "ply"), pf, opt.z_up);
+      ++summary.frames_written;
+    }
+    rows[frame] = stats_csv_row(stats);
+    write_stats_csv(stats_path, {rows.begin(), rows.end()});
+    // The checkpoint goes last: its presence marks the frame complete.
+    write_file_atomically(frame_path(ckpt_dir, "state", frame, "bin"),
+                          [&](std::ostream& out) { sim->save_checkpoint(out, frame); });
+    if (opt.checkpoint_keep > 0 && frame - opt.checkpoint_keep >= 1) {
+      std::error_code ec;
+      fs::remove(frame_path(ckpt_dir, "state", frame - opt.checkpoint_keep, "bin"), ec);
+    }
+    if (progress) {
+      const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      ProgressInfo info;
+      info.stage = "simulate";
+      info.frame = frame;
+      info.first_frame = summary.resumed_from + 1;
+      info.last_frame = last;
+      info.fraction = double(frame - summary.resumed_from) / double(last - summary.resumed_from);
+      info.sim_time_s = stats.time_s;
+      info.steps_per_s = wall > 0 ? double(summary.steps) / wall : 0;
+      info.eta_s = info.fraction > 0 ? wall * (1 - info.fraction) / info.fraction : -1;
+      info.message = fmt::format(
+          "frame {:4d}  t {:.3f} s  steps {:4d}  dt {:.2e} s  nbrs {:.1f}  rho err {:.2f}%/{:.2f}%  "
+          "particles {}",
+          frame, stats.time_s, stats.steps, stats.dt_mean_s, stats.neighbors_mean, 100 * stats.density_err_mean,
+          100 * stats.density_err_max, stats.particles);
+      progress->update(info);
+    }
+  }
+  summary.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return summary;
+}
+
+}  // namespace
+
+SimulateSummary simulate(const Scene& scene, const SimulateOptions& options, Progress* progress) {
+  return scene.dimension == 2 ? run<2>(scene, options, progress) : run<3>(scene, options, progress);
+}
+
+}  // namespace vslsph

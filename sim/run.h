@@ -1,0 +1,44 @@
+#pragma once
+// The simulate stage: from a scene to particle frames, checkpoints and
+// stats.csv in an output folder, resuming from the last checkpoint.
+//
+//   <out>/particles/particles_NNNN.vdb   VDB Points (P, v, pscale, h, density, neighbors, id)
+//   <out>/particles/particles_NNNN.ply   with `ply` (Blender's point cloud importer)
+//   <out>/checkpoint/state_NNNN.bin      exact solver state after frame NNNN
+//   <out>/stats.csv                      one row per frame
+// Frames are numbered from 1; frame k ends at t = k / fps.
+
+#include <string>
+
+#include "sim/progress.h"
+#include "sim/scene.h"
+
+namespace vslsph {
+
+struct SimulateOptions {
+  std::string out_dir;        ///< default: out/<scene name>
+  int first_frame = 1;        ///< outputs of frames before it are not rewritten
+  int last_frame = -1;        ///< -1: the scene's last frame
+  bool force = false;         ///< recompute frames that are already complete
+  std::string solver;         ///< overrides the scene's solver.method when non-empty
+  bool ply = false;           ///< also write PLY particle files
+  bool z_up = false;          ///< PLY in Z-up axes (Blender)
+  int checkpoint_keep = 0;    ///< keep only the newest N checkpoints (0: all)
+};
+
+struct SimulateSummary {
+  int resumed_from = 0;    ///< frame of the checkpoint the run started from (0: the initial state)
+  int frames_written = 0;
+  long steps = 0;
+  double wall_s = 0;
+  bool cancelled = false;
+};
+
+std::string default_output_dir(const std::string& scene_name);
+std::string frame_path(const std::string& dir, const std::string& stem, int frame, const std::string& ext);
+
+/// Runs the simulate stage. Throws InputError (bad scene or option) or
+/// std::runtime_error (I/O, divergence).
+SimulateSummary simulate(const Scene& scene, const SimulateOptions& options, Progress* progress);
+
+}  // namespace vslsph

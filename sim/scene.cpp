@@ -1,0 +1,155 @@
+#include "sim/scene.h"
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "sim/json_reader.h"
+
+namespace vslsph {
+namespace {
+
+std::string fnv1a_hex(const std::string& text) {
+  std::uint64_t h = 1469598103934665603ull;
+  for (unsigned char c : text) {
+    h ^= c;
+    h *= 1099511628211ull;
+  }
+  char buf[17];
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
+  return buf;
+}
+
+BoxDesc read_box(JsonObject obj, std::size_t dim) {
+  BoxDesc box;
+  box.min = obj.required_numbers("min", dim);
+  box.max = obj.required_numbers("max", dim);
+  for (std::size_t d = 0; d < dim; ++d)
+    if (!(box.max[d] > box.min[d]))
+      obj.fail("max", "expected max > min in every axis (axis " + std::to_string(d) + ": min " +
+                          std::to_string(box.min[d]) + ", max " + std::to_string(box.max[d]) + ")");
+  obj.finish();
+  return box;
+}
+
+bool box_inside(const BoxDesc& inner, const BoxDesc& outer) {
+  for (std::size_t d = 0; d < inner.min.size(); ++d)
+    if (inner.min[d] < outer.min[d] || inner.max[d] > outer.max[d]) return false;
+  return true;
+}
+
+// Sections that later stages (surface, render, preview) parse and check themselves.
+const char* const kStageSections[] = {"surface", "render", "preview", "output"};
+
+}  // namespace
+
+int Scene::frame_count() const { return std::max(1, int(std::ceil(time.end_s * time.fps - 1e-9))); }
+
+Scene parse_scene(const std::string& text, const std::string& file) {
+  Scene scene;
+  scene.file = file;
+  try {
+    scene.json = nlohmann::json::parse(text);
+  } catch (const nlohmann::json::parse_error& e) {
+    throw InputError(file, "", std::string("not valid JSON: ") + e.what());
+  }
+  JsonObject root(scene.json, "", file);
+  scene.hash = fnv1a_hex(scene.json.dump());
+  scene.name = root.string("name", std::filesystem::path(file).stem().string());
+  if (scene.name.empty() || scene.name.find('/') != std::string::npos)
+    root.fail("name", "expected a non-empty name without '/' (it names the output folder)");
+
+  scene.dimension = int(root.integer("dimension", 0, 2, 3));
+  if (!root.has("dimension")) root.fail("dimension", "missing (expected 2 or 3)");
+  const std::size_t dim = std::size_t(scene.dimension);
+
+  scene.particle_radius = root.required_positive("particle_radius");
+  scene.rest_density = root.positive("rest_density", 1000);
+  scene.support_factor = root.positive("support_factor", 4);
+  if (scene.support_factor < 2.5 || scene.support_factor > 8)
+    root.fail("support_factor", "expected a value in [2.5, 8] (support radius / particle radius)");
+  const std::string kernel = root.choice("kernel", "cubic_spline", {"cubic_spline", "wendland_c2"});
+  parse_kernel_kind(kernel, &scene.kernel);
+  std::vector<Real> g(dim, 0);
+  g[1] = -9.81;
+  scene.gravity = root.numbers("gravity", dim, g);
+
+  JsonObject domain = root.object("domain");
+  if (!root.has("domain")) root.fail("domain", "missing (expected {\"min\": [...], \"max\": [...]})");
+  scene.domain_walls = domain.boolean("walls", true);
+  {
+    BoxDesc box;
+    box.min = domain.required_numbers("min", dim);
+    box.max = domain.required_numbers("max", dim);
+    for (std::size_t d = 0; d < dim; ++d)
+      if (!(box.max[d] > box.min[d])) domain.fail("max", "expected max > min in every axis");
+    scene.domain = box;
+  }
+  domain.finish();
+
+  for (JsonObject block : root.objects("fluid", true)) {
+    FluidBlockDesc fluid;
+    fluid.field = block.path();
+    if (!block.has("box")) block.fail("box", "missing (expected {\"min\": [...], \"max\": [...]})");
+    fluid.box = read_box(block.object("box"), dim);
+    fluid.velocity = block.numbers("velocity", dim, std::vector<Real>(dim, 0));
+    block.finish();
+    if (!box_inside(fluid.box, scene.domain))
+      throw InputError(file, fluid.field + ".box", "lies (partly) outside the domain box");
+    // A block thinner than one spacing holds no particle.
+    for (std::size_t d = 0; d < dim; ++d)
+      if (fluid.box.max[d] - fluid.box.min[d] < scene.spacing())
+        throw InputError(file, fluid.field + ".box",
+                         "thinner than one particle spacing (" + std::to_string(scene.spacing()) +
+                             " m) in axis " + std::to_string(d) + ": it would hold no particle");
+    scene.fluid.push_back(fluid);
+  }
+
+  JsonObject time = root.object("time");
+  if (!root.has("time")) root.fail("time", "missing (expected at least {\"end\": seconds})");
+  scene.time.end_s = time.required_positive("end");
+  scene.time.fps = time.positive("fps", 25);
+  scene.time.cfl = time.positive("cfl", 0.4);
+  if (scene.time.cfl > 1) time.fail("cfl", "expected a CFL number in (0, 1]");
+  scene.time.dt_min_s = time.positive("dt_min", 1e-6);
+  scene.time.dt_max_s = time.positive("dt_max", 5e-3);
+  if (scene.time.dt_max_s < scene.time.dt_min_s) time.fail("dt_max", "expected dt_max >= dt_min");
+  time.finish();
+
+  if (root.has("solver")) {
+    const nlohmann::json& solver = root.raw("solver");
+    if (!solver.is_object()) root.fail("solver", "expected an object, got " + json_type_name(solver));
+    scene.solver.params = solver;
+    if (solver.contains("method")) {
+      if (!solver["method"].is_string()) root.fail("solver.method", "expected a string");
+      scene.solver.method = solver["method"].get<std::string>();
+      scene.solver.params.erase("method");
+    }
+  }
+
+  if (root.has("effects")) {
+    JsonObject effects = root.object("effects");
+    const nlohmann::json& raw = root.raw("effects");
+    for (auto it = raw.begin(); it != raw.end(); ++it) {
+      if (!it->is_object()) effects.fail(it.key(), "expected an object");
+      scene.effects.push_back({it.key(), *it});
+    }
+  }
+
+  scene.sort_interval = int(root.integer("sort_interval", 16, 0, 1000000));
+  for (const char* section : kStageSections) root.raw(section);
+  root.finish();
+  return scene;
+}
+
+Scene load_scene(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path, "", "cannot open the scene file");
+  std::stringstream text;
+  text << in.rdbuf();
+  return parse_scene(text.str(), path);
+}
+
+}  // namespace vslsph

@@ -1,0 +1,155 @@
+#include "sim/seeding.h"
+
+#include <cmath>
+
+#include "sim/neighbor_search.h"
+
+namespace vslsph {
+
+template <int D>
+Eigen::Matrix<long, D, 1> lattice_counts(const BoxDesc& box, Real spacing) {
+  Eigen::Matrix<long, D, 1> n;
+  for (int d = 0; d < D; ++d)
+    n[d] = long(std::floor((box.max[std::size_t(d)] - box.min[std::size_t(d)]) / spacing + 1e-9));
+  return n;
+}
+
+template <int D>
+FluidParticles<D> seed_fluid(const Scene& scene) {
+  FluidParticles<D> p;
+  const Real s = scene.spacing();
+  const Real mass = scene.rest_density * std::pow(s, Real(D));
+  for (const FluidBlockDesc& block : scene.fluid) {
+    const auto n = lattice_counts<D>(block.box, s);
+    const Vec<D> lo = to_vec<D>(block.box.min);
+    const Vec<D> vel = to_vec<D>(block.velocity);
+    long total = 1;
+    for (int d = 0; d < D; ++d) total *= n[d];
+    for (long k = 0; k < total; ++k) {
+      long rest = k;
+      Vec<D> pos;
+      for (int d = 0; d < D; ++d) {
+        pos[d] = lo[d] + (Real(rest % n[d]) + Real(0.5)) * s;
+        rest /= n[d];
+      }
+      p.x.push_back(pos);
+      p.v.push_back(vel);
+    }
+  }
+  const std::size_t count = p.x.size();
+  p.a.assign(count, Vec<D>::Zero());
+  p.mass.assign(count, mass);
+  p.h.assign(count, scene.support());
+  p.h0.assign(count, scene.support());
+  p.rho.assign(count, scene.rest_density);
+  p.p.assign(count, 0);
+  p.id.resize(count);
+  for (std::size_t i = 0; i < count; ++i) p.id[i] = Index(i);
+  return p;
+}
+
+std::size_t count_fluid_particles(const Scene& scene) {
+  std::size_t total = 0;
+  for (const FluidBlockDesc& block : scene.fluid) {
+    std::size_t n = 1;
+    for (std::size_t d = 0; d < std::size_t(scene.dimension); ++d)
+      n *= std::size_t(std::floor((block.box.max[d] - block.box.min[d]) / scene.spacing() + 1e-9));
+    total += n;
+  }
+  return total;
+}
+
+template <int D>
+VecArray<D> sample_box_surface(const BoxDesc& box, Real spacing) {
+  Eigen::Matrix<long, D, 1> n;
+  Vec<D> step, lo = to_vec<D>(box.min);
+  for (int d = 0; d < D; ++d) {
+    const Real len = box.max[std::size_t(d)] - box.min[std::size_t(d)];
+    n[d] = std::max(1L, long(std::lround(len / spacing)));
+    step[d] = len / Real(n[d]);
+  }
+  // Lattice nodes 0..n[d] in each axis; keep those with an index on a face.
+  VecArray<D> out;
+  long total = 1;
+  for (int d = 0; d < D; ++d) total *= n[d] + 1;
+  for (long k = 0; k < total; ++k) {
+    long rest = k;
+    bool on_face = false;
+    Vec<D> pos;
+    for (int d = 0; d < D; ++d) {
+      const long i = rest % (n[d] + 1);
+      rest /= n[d] + 1;
+      on_face = on_face || i == 0 || i == n[d];
+      pos[d] = lo[d] + Real(i) * step[d];
+    }
+    if (on_face) out.push_back(pos);
+  }
+  return out;
+}
+
+BoxDesc wall_layer_box(const Scene& scene) {
+  BoxDesc box = scene.domain;
+  for (auto& v : box.min) v -= scene.particle_radius;
+  for (auto& v : box.max) v += scene.particle_radius;
+  return box;
+}
+
+std::size_t count_boundary_particles(const Scene& scene) {
+  if (!scene.domain_walls) return 0;
+  return scene.dimension == 2 ? sample_box_surface<2>(wall_layer_box(scene), scene.spacing()).size()
+                              : sample_box_surface<3>(wall_layer_box(scene), scene.spacing()).size();
+}
+
+template <int D>
+Real flat_wall_kernel_sum(const Kernel<D>& kernel, Real spacing, Real h) {
+  // sum_k W(x_c - x_k, h) over a flat (D-1)-dimensional lattice wall through x_c.
+  const int reach = int(std::ceil(h / spacing)) + 1;
+  Real sum = 0;
+  for (int i = -reach; i <= reach; ++i) {
+    if constexpr (D == 2) {
+      sum += kernel.value(std::abs(Real(i)) * spacing, h);
+    } else {
+      for (int j = -reach; j <= reach; ++j) sum += kernel.value(std::hypot(Real(i), Real(j)) * spacing, h);
+    }
+  }
+  return sum;
+}
+
+template <int D>
+void compute_boundary_volumes(BoundaryParticles<D>* b, const Kernel<D>& kernel, Real spacing) {
+  CellGrid<D> grid;
+  grid.build(b->x, b->h);
+  b->volume.assign(b->size(), 0);
+  const Real dxd = std::pow(spacing, Real(D));
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < b->size(); ++i) {
+    Real sum = 0;
+    grid.for_each_near(b->x[i], b->h[i], [&](Index j, const Vec<D>&, Real d2) {
+      sum += kernel.pair_value(std::sqrt(d2), b->h[i], b->h[j]);
+    });
+    // sum includes the particle itself, so it is > 0.
+    b->volume[i] = dxd * flat_wall_kernel_sum(kernel, spacing, b->h[i]) / sum;
+  }
+}
+
+template <int D>
+BoundaryParticles<D> build_boundary(const Scene& scene, const Kernel<D>& kernel) {
+  BoundaryParticles<D> b;
+  if (scene.domain_walls) b.x = sample_box_surface<D>(wall_layer_box(scene), scene.spacing());
+  b.h.assign(b.x.size(), scene.support());
+  compute_boundary_volumes(&b, kernel, scene.spacing());
+  return b;
+}
+
+#define VSLSPH_INSTANTIATE(D)                                                          \
+  template Eigen::Matrix<long, D, 1> lattice_counts<D>(const BoxDesc&, Real);          \
+  template FluidParticles<D> seed_fluid<D>(const Scene&);                              \
+  template VecArray<D> sample_box_surface<D>(const BoxDesc&, Real);                    \
+  template void compute_boundary_volumes<D>(BoundaryParticles<D>*, const Kernel<D>&, Real);  \
+  template Real flat_wall_kernel_sum<D>(const Kernel<D>&, Real, Real);  \
+  template BoundaryParticles<D> build_boundary<D>(const Scene&, const Kernel<D>&);
+VSLSPH_INSTANTIATE(2)
+VSLSPH_INSTANTIATE(3)
+#undef VSLSPH_INSTANTIATE
+
+}  // namespace vslsph

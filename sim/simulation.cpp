@@ -1,0 +1,290 @@
+#include "sim/simulation.h"
+
+#include <chrono>
+#include <cmath>
+#include <istream>
+#include <limits>
+#include <ostream>
+#include <sstream>
+#include <stdexcept>
+
+#include "sim/seeding.h"
+#include "sim/sph_ops.h"
+
+namespace vslsph {
+namespace {
+
+constexpr char kCheckpointMagic[8] = {'V', 'S', 'L', 'S', 'P', 'H', 'C', 'K'};
+constexpr std::uint32_t kCheckpointVersion = 1;
+
+template <typename T>
+void put(std::ostream& out, const T& value) {
+  out.write(reinterpret_cast<const char*>(&value), sizeof(T));
+}
+template <typename T>
+void get(std::istream& in, T& value) {
+  in.read(reinterpret_cast<char*>(&value), sizeof(T));
+  if (!in) throw std::runtime_error("checkpoint is truncated");
+}
+template <typename T>
+void put_array(std::ostream& out, const std::vector<T>& values) {
+  out.write(reinterpret_cast<const char*>(values.data()), std::streamsize(values.size() * sizeof(T)));
+}
+template <typename T>
+void get_array(std::istream& in, std::vector<T>& values, std::size_t n) {
+  values.resize(n);
+  in.read(reinterpret_cast<char*>(values.data()), std::streamsize(n * sizeof(T)));
+  if (!in) throw std::runtime_error("checkpoint is truncated");
+}
+
+}  // namespace
+
+template <int D>
+Simulation<D>::Simulation(const Scene& scene, const std::string& solver_override) : scene_(scene) {
+  // A checkpoint belongs to one scene file under one solver.
+  if (!solver_override.empty()) scene_.hash += ":" + solver_override;
+  if (scene.dimension != D) throw std::logic_error("Simulation<D> built for a scene of another dimension");
+  World<D>& w = world_;
+  w.rest_density = scene.rest_density;
+  w.particle_radius = scene.particle_radius;
+  w.gravity = to_vec<D>(scene.gravity);
+  w.time = scene.time;
+  w.kernel = Kernel<D>(scene.kernel);
+  solver_ = make_solver<D>(scene, solver_override);
+  w.effects = make_effects<D>(scene);
+  w.fluid = seed_fluid<D>(scene);
+  w.boundary = build_boundary<D>(scene, w.kernel);
+  w.boundary_grid.build(w.boundary.x, w.boundary.h);
+  const BoxDesc keep_box = wall_layer_box(scene);
+  domain_min_ = to_vec<D>(keep_box.min);
+  domain_max_ = to_vec<D>(keep_box.max);
+}
+
+template <int D>
+StepReport Simulation<D>::step(Real dt_limit_s) {
+  World<D>& w = world_;
+  if (!initialized_) {
+    solver_->initialize(w);
+    initialized_ = true;
+  }
+  // Re-sort storage by grid cell now and then, so neighbours sit close in memory.
+  if (scene_.sort_interval > 0 && w.step % std::uint64_t(scene_.sort_interval) == 0 && w.fluid.size() > 0) {
+    w.fluid_grid.build(w.fluid.x, w.fluid.h);
+    const std::vector<Index> order = w.fluid_grid.sorted();
+    w.fluid.permute(order);
+    solver_->on_permute(order);
+  }
+  const StepReport report = solver_->step(w, dt_limit_s);
+  w.time_s += report.dt_s;
+  ++w.step;
+
+  // Particles outside the domain box have left the simulation: remove them.
+  // Non-finite state means the solver diverged: stop with the particle named.
+  const std::size_t n = w.fluid.size();
+  std::vector<char> keep(n, 1);
+  long outside = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!w.fluid.x[i].allFinite() || !w.fluid.v[i].allFinite())
+      throw std::runtime_error("the simulation diverged at t = " + std::to_string(w.time_s) + " s (step " +
+                               std::to_string(w.step) + "): particle " + std::to_string(w.fluid.id[i]) +
+                               " has a non-finite position or velocity; try a smaller time.dt_max or cfl");
+    const bool inside = (w.fluid.x[i].array() >= domain_min_.array()).all() &&
+                        (w.fluid.x[i].array() <= domain_max_.array()).all();
+    if (!inside) {
+      keep[i] = 0;
+      ++outside;
+    }
+  }
+  if (outside > 0) {
+    w.fluid.compact(keep);
+    solver_->on_compact(keep);
+    removed_ += outside;
+  }
+  return report;
+}
+
+template <int D>
+void Simulation<D>::advance_to(Real t_end_s, FrameAccumulator* acc, Progress* progress) {
+  World<D>& w = world_;
+  const auto start = std::chrono::steady_clock::now();
+  const Real ns_before = w.neighbor_search_s;
+  // Relative tolerance so that frame times are hit exactly without a sliver step.
+  const Real eps = Real(1e-12) * std::max(Real(1), t_end_s);
+  while (w.time_s < t_end_s - eps) {
+    Real limit = t_end_s - w.time_s;
+    // Avoid leaving a step much shorter than dt_min before the frame end.
+    if (limit > w.time.dt_max_s && limit < w.time.dt_max_s + w.time.dt_min_s) limit *= Real(0.5);
+    const StepReport r = step(limit);
+    acc->steps += 1;
+    acc->dt_sum_s += r.dt_s;
+    acc->dt_max_s = std::max(acc->dt_max_s, double(r.dt_s));
+    acc->iterations += r.iterations;
+    if (progress && progress->cancelled()) break;
+  }
+  if (std::abs(w.time_s - t_end_s) <= eps) w.time_s = t_end_s;
+  acc->wall_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  acc->neighbor_search_s += w.neighbor_search_s - ns_before;
+}
+
+template <int D>
+FrameStats Simulation<D>::frame_stats(int frame, const FrameAccumulator& acc) const {
+  const World<D>& w = world_;
+  const FluidParticles<D>& f = w.fluid;
+  FrameStats s;
+  s.frame = frame;
+  s.time_s = w.time_s;
+  s.steps = acc.steps;
+  s.dt_mean_s = acc.steps ? acc.dt_sum_s / double(acc.steps) : 0;
+  s.dt_max_s = acc.dt_max_s;
+  s.wall_s = acc.wall_s;
+  s.ns_s = acc.neighbor_search_s;
+  s.solver_iterations = acc.steps ? double(acc.iterations) / double(acc.steps) : 0;
+  s.particles = long(f.size());
+  s.removed = removed_;
+  const std::size_t n = f.size();
+  if (n == 0) return s;
+  const bool have_lists = w.fluid_neighbors.size() == n && w.boundary_neighbors.size() == n;
+  double nb_sum = 0, nb_sq = 0, err_sum = 0, h_sum = 0, ke = 0;
+  long nb_min = std::numeric_limits<long>::max(), nb_max = 0;
+  double err_max = 0, h_min = std::numeric_limits<double>::max(), h_max = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (have_lists) {
+      const long nb = long(w.fluid_neighbors.count(i) + w.boundary_neighbors.count(i));
+      nb_sum += double(nb);
+      nb_sq += double(nb) * double(nb);
+      nb_min = std::min(nb_min, nb);
+      nb_max = std::max(nb_max, nb);
+    }
+    const double err = std::max(0.0, double(f.rho[i] / w.rest_density) - 1.0);
+    err_sum += err;
+    err_max = std::max(err_max, err);
+    h_sum += f.h[i];
+    h_min = std::min(h_min, double(f.h[i]));
+    h_max = std::max(h_max, double(f.h[i]));
+    ke += 0.5 * f.mass[i] * f.v[i].squaredNorm();
+  }
+  if (have_lists) {
+    s.neighbors_mean = nb_sum / double(n);
+    s.neighbors_var = std::max(0.0, nb_sq / double(n) - s.neighbors_mean * s.neighbors_mean);
+    s.neighbors_min = nb_min;
+    s.neighbors_max = nb_max;
+  }
+  s.density_err_mean = err_sum / double(n);
+  s.density_err_max = err_max;
+  s.h_min = h_min;
+  s.h_mean = h_sum / double(n);
+  s.h_max = h_max;
+  s.kinetic_energy = ke;
+  return s;
+}
+
+template <int D>
+void Simulation<D>::save_checkpoint(std::ostream& out, int frame) const {
+  const World<D>& w = world_;
+  const FluidParticles<D>& f = w.fluid;
+  out.write(kCheckpointMagic, 8);
+  put(out, kCheckpointVersion);
+  put(out, std::int32_t(D));
+  put(out, std::uint32_t(scene_.hash.size()));
+  out.write(scene_.hash.data(), std::streamsize(scene_.hash.size()));
+  put(out, std::int32_t(frame));
+  put(out, double(w.time_s));
+  put(out, std::uint64_t(w.step));
+  put(out, std::int64_t(removed_));
+  put(out, std::uint64_t(f.size()));
+  put_array(out, f.x);
+  put_array(out, f.v);
+  put_array(out, f.a);
+  put_array(out, f.mass);
+  put_array(out, f.h);
+  put_array(out, f.h0);
+  put_array(out, f.rho);
+  put_array(out, f.p);
+  put_array(out, f.id);
+  std::ostringstream solver_state;
+  solver_->save_state(solver_state);
+  const std::string blob = solver_state.str();
+  put(out, std::uint64_t(blob.size()));
+  out.write(blob.data(), std::streamsize(blob.size()));
+}
+
+template <int D>
+int Simulation<D>::load_checkpoint(std::istream& in) {
+  char magic[8];
+  in.read(magic, 8);
+  if (!in || std::string(magic, 8) != std::string(kCheckpointMagic, 8))
+    throw std::runtime_error("not a vslsph checkpoint");
+  std::uint32_t version = 0, hash_len = 0;
+  std::int32_t dim = 0, frame = 0;
+  get(in, version);
+  if (version != kCheckpointVersion) throw std::runtime_error("checkpoint format version " + std::to_string(version));
+  get(in, dim);
+  if (dim != D) throw std::runtime_error("checkpoint of a " + std::to_string(dim) + "D scene");
+  get(in, hash_len);
+  if (hash_len > 64) throw std::runtime_error("checkpoint header is corrupt");
+  std::string hash(hash_len, '\0');
+  in.read(hash.data(), hash_len);
+  if (hash != scene_.hash)
+    throw std::runtime_error("the checkpoint was written for another version of the scene file");
+  World<D>& w = world_;
+  FluidParticles<D>& f = w.fluid;
+  double time = 0;
+  std::uint64_t step = 0, n = 0;
+  std::int64_t removed = 0;
+  get(in, frame);
+  get(in, time);
+  get(in, step);
+  get(in, removed);
+  get(in, n);
+  if (n > (std::uint64_t(1) << 34)) throw std::runtime_error("checkpoint header is corrupt");
+  get_array(in, f.x, n);
+  get_array(in, f.v, n);
+  get_array(in, f.a, n);
+  get_array(in, f.mass, n);
+  get_array(in, f.h, n);
+  get_array(in, f.h0, n);
+  get_array(in, f.rho, n);
+  get_array(in, f.p, n);
+  get_array(in, f.id, n);
+  std::uint64_t blob_size = 0;
+  get(in, blob_size);
+  std::string blob(blob_size, '\0');
+  in.read(blob.data(), std::streamsize(blob_size));
+  if (!in) throw std::runtime_error("checkpoint is truncated");
+  std::istringstream solver_state(blob);
+  solver_->load_state(solver_state);
+  w.time_s = time;
+  w.step = step;
+  removed_ = removed;
+  return frame;
+}
+
+SceneSummary summarize_scene(const Scene& scene, const std::string& solver_override) {
+  SceneSummary s;
+  s.fluid_particles = count_fluid_particles(scene);
+  s.boundary_particles = count_boundary_particles(scene);
+  s.frames = scene.frame_count();
+  s.support_m = scene.support();
+  s.spacing_m = scene.spacing();
+  if (scene.dimension == 2) {
+    s.solver = make_solver<2>(scene, solver_override)->name();
+    for (const auto& e : make_effects<2>(scene)) s.effects.push_back(e->name());
+  } else {
+    s.solver = make_solver<3>(scene, solver_override)->name();
+    for (const auto& e : make_effects<3>(scene)) s.effects.push_back(e->name());
+  }
+  // State: 3 vectors + 6 scalars + id per fluid particle; neighbours: the
+  // rest-state count (pi (h/dx)^2 or 4/3 pi (h/dx)^3) of 4-byte indices,
+  // doubled for growth; grids and sort copies about 2 more vectors.
+  const double d = scene.dimension;
+  const double ratio = scene.support() / scene.spacing();
+  const double nb = scene.dimension == 2 ? kPi * ratio * ratio : 4.0 / 3.0 * kPi * ratio * ratio * ratio;
+  const double per_fluid = (5 * d + 6) * sizeof(Real) + 4 + 2 * nb * 4 + 24;
+  s.memory_bytes = double(s.fluid_particles) * per_fluid + double(s.boundary_particles) * ((d + 2) * 8 + 8);
+  return s;
+}
+
+template class Simulation<2>;
+template class Simulation<3>;
+
+}  // namespace vslsph

@@ -1,0 +1,90 @@
+#pragma once
+// Phase two of scene loading (build particles, boundary, effects and solver
+// from a Scene) and the time loop: steps to exact frame times, per-frame
+// statistics, particle removal at the domain box, spatial re-sorting, and
+// exact checkpoints.
+
+#include <iosfwd>
+#include <memory>
+#include <string>
+
+#include "sim/progress.h"
+#include "sim/solver.h"
+#include "sim/world.h"
+
+namespace vslsph {
+
+/// Accumulates the per-step figures of one frame.
+struct FrameAccumulator {
+  long steps = 0;
+  double dt_sum_s = 0, dt_max_s = 0;
+  double neighbor_search_s = 0;  ///< wall time in neighbour search, s
+  double wall_s = 0;             ///< wall time of the frame's steps, s
+  long iterations = 0;           ///< pressure-solver iterations, summed
+};
+
+/// One row of stats.csv (docs/outputs.md lists the columns and their units).
+struct FrameStats {
+  int frame = 0;
+  double time_s = 0;
+  long steps = 0;
+  double dt_mean_s = 0, dt_max_s = 0, wall_s = 0, ns_s = 0;
+  double neighbors_mean = 0, neighbors_var = 0;
+  long neighbors_min = 0, neighbors_max = 0;
+  double density_err_mean = 0, density_err_max = 0;  ///< compression error max(rho/rho0 - 1, 0)
+  double h_min = 0, h_mean = 0, h_max = 0;          ///< m
+  long particles = 0;
+  double kinetic_energy = 0;                        ///< J (J/m in 2D)
+  double solver_iterations = 0;                     ///< mean per step
+  long removed = 0;                                 ///< particles that left the domain, total so far
+};
+
+template <int D>
+class Simulation {
+ public:
+  /// Builds the world and the solver. Throws InputError for bad parameters.
+  explicit Simulation(const Scene& scene, const std::string& solver_override = "");
+
+  World<D>& world() { return world_; }
+  const World<D>& world() const { return world_; }
+  Solver<D>& solver() { return *solver_; }
+  const Scene& scene() const { return scene_; }
+  long removed() const { return removed_; }
+
+  /// One solver step of at most dt_limit_s; then removes particles that left
+  /// the domain and checks for non-finite state (throws std::runtime_error).
+  StepReport step(Real dt_limit_s);
+  /// Steps until world().time_s == t_end_s exactly.
+  void advance_to(Real t_end_s, FrameAccumulator* acc, Progress* progress = nullptr);
+  FrameStats frame_stats(int frame, const FrameAccumulator& acc) const;
+
+  /// Exact state (particles, time, step count, solver state) for resuming.
+  void save_checkpoint(std::ostream& out, int frame) const;
+  /// Returns the frame stored. Throws std::runtime_error for a checkpoint of
+  /// another scene, dimension or format.
+  int load_checkpoint(std::istream& in);
+
+ private:
+  Scene scene_;
+  World<D> world_;
+  std::unique_ptr<Solver<D>> solver_;
+  Vec<D> domain_min_, domain_max_;
+  long removed_ = 0;
+  bool initialized_ = false;
+};
+
+/// Counts and estimates that `vslsph check` prints, without simulating.
+struct SceneSummary {
+  std::size_t fluid_particles = 0, boundary_particles = 0;
+  int frames = 0;
+  std::string solver;
+  std::vector<std::string> effects;
+  double support_m = 0, spacing_m = 0;
+  double memory_bytes = 0;  ///< estimated peak state + neighbour lists
+};
+
+/// Validates everything the simulation will build (solver and effect
+/// parameters included). Throws InputError.
+SceneSummary summarize_scene(const Scene& scene, const std::string& solver_override = "");
+
+}  // namespace vslsph

@@ -1,0 +1,56 @@
+#pragma once
+// The interface every pressure solver implements (sim/solvers/<method>/), and
+// the one table that maps a scene's "solver.method" to its creator.
+
+#include <iosfwd>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "sim/json_reader.h"
+#include "sim/world.h"
+
+namespace vslsph {
+
+/// What one step did, for stats.csv.
+struct StepReport {
+  Real dt_s = 0;
+  int iterations = 0;  ///< pressure-solver iterations (0 for non-iterative solvers)
+};
+
+template <int D>
+class Solver {
+ public:
+  virtual ~Solver() = default;
+  virtual const char* name() const = 0;
+
+  /// Called once before the first step of a run (fresh or resumed).
+  virtual void initialize(World<D>& world) {}
+  /// Advances world by one step of at most dt_limit_s (s) and returns it.
+  /// Each solver runs its own sequence of the shared ops in sim/sph_ops.h.
+  virtual StepReport step(World<D>& world, Real dt_limit_s) = 0;
+
+  /// Per-particle state a solver keeps across steps must follow the particles
+  /// when they are re-sorted (order[k] = old index) or removed.
+  virtual void on_permute(const std::vector<Index>& order) {}
+  virtual void on_compact(const std::vector<char>& keep) {}
+  /// Solver state kept across steps, for exact checkpoints.
+  virtual void save_state(std::ostream& out) const {}
+  virtual void load_state(std::istream& in) {}
+};
+
+/// Creates the solver a scene names, reading and checking its parameters
+/// (scene.solver.params). Throws InputError for an unknown method or a bad
+/// parameter. `method_override` (CLI --solver) replaces the scene's method.
+template <int D>
+std::unique_ptr<Solver<D>> make_solver(const Scene& scene, const std::string& method_override = "");
+
+/// Names of every registered solver, for messages and --help.
+std::vector<std::string> solver_names();
+
+/// Creates the effects a scene names under "effects". Throws InputError for an
+/// unknown effect or a bad parameter.
+template <int D>
+std::vector<std::unique_ptr<Effect<D>>> make_effects(const Scene& scene);
+
+}  // namespace vslsph

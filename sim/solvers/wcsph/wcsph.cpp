@@ -1,0 +1,107 @@
+#include "sim/solvers/wcsph/wcsph.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "sim/sph_ops.h"
+
+namespace vslsph {
+
+Real default_speed_of_sound(const Scene& scene) {
+  Real g2 = 0;
+  for (Real g : scene.gravity) g2 += g * g;
+  Real height = 0, v_max = 0;
+  for (const FluidBlockDesc& block : scene.fluid) {
+    height = std::max(height, block.box.max[1] - scene.domain.min[1]);
+    Real v2 = 0;
+    for (Real v : block.velocity) v2 += v * v;
+    v_max = std::max(v_max, std::sqrt(v2));
+  }
+  const Real v_ref = std::max(std::sqrt(2 * std::sqrt(g2) * height), v_max);
+  return std::max(Real(10) * v_ref, Real(1));
+}
+
+Real EquationOfState::pressure(Real rho) const {
+  const Real ratio = rho / rest_density;
+  Real p = kind == Kind::kTait ? stiffness * (std::pow(ratio, exponent) - 1) : stiffness * (ratio - 1);
+  return clamp_negative ? std::max(p, Real(0)) : p;
+}
+
+EquationOfState EquationOfState::read(JsonObject& params, const Scene& scene, const char* default_kind) {
+  EquationOfState eos;
+  eos.rest_density = scene.rest_density;
+  eos.kind = params.choice("eos", default_kind, {"tait", "linear"}) == "tait" ? Kind::kTait : Kind::kLinear;
+  eos.exponent = params.positive("exponent", 7);
+  if (eos.kind == Kind::kLinear) {
+    if (params.has("exponent")) params.fail("exponent", "only the Tait equation of state has an exponent");
+    eos.exponent = 1;
+  }
+  eos.clamp_negative = params.boolean("clamp_negative_pressure", true);
+  if (params.has("stiffness") && params.has("speed_of_sound"))
+    params.fail("stiffness", "give either stiffness (Pa) or speed_of_sound (m/s), not both");
+  // dp/drho at rest = stiffness * exponent / rho0 = c^2.
+  if (params.has("stiffness")) {
+    eos.stiffness = params.required_positive("stiffness");
+    eos.speed_of_sound = std::sqrt(eos.stiffness * eos.exponent / eos.rest_density);
+  } else {
+    eos.speed_of_sound = params.positive("speed_of_sound", default_speed_of_sound(scene));
+    eos.stiffness = eos.rest_density * eos.speed_of_sound * eos.speed_of_sound / eos.exponent;
+  }
+  return eos;
+}
+
+template <int D>
+void add_pressure_acceleration(World<D>& w) {
+  FluidParticles<D>& f = w.fluid;
+  const BoundaryParticles<D>& b = w.boundary;
+  const std::ptrdiff_t n = std::ptrdiff_t(f.size());
+  std::vector<Real> dp(f.size());
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t i = 0; i < n; ++i) dp[i] = f.p[i] / (f.rho[i] * f.rho[i]);
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t i = 0; i < n; ++i) {
+    Vec<D> ai = Vec<D>::Zero();
+    const Real hi = f.h[i];
+    for (const Index* it = w.fluid_neighbors.begin(i); it != w.fluid_neighbors.end(i); ++it) {
+      const Index j = *it;
+      const Vec<D> xij = f.x[i] - f.x[j];
+      ai -= f.mass[j] * (dp[i] + dp[j]) * w.kernel.pair_gradient(xij, xij.norm(), hi, f.h[j]);
+    }
+    if (dp[i] != 0) {
+      Vec<D> grad_sum = Vec<D>::Zero();
+      for (const Index* it = w.boundary_neighbors.begin(i); it != w.boundary_neighbors.end(i); ++it) {
+        const Index k = *it;
+        const Vec<D> xik = f.x[i] - b.x[k];
+        grad_sum += b.volume[k] * w.kernel.pair_gradient(xik, xik.norm(), hi, b.h[k]);
+      }
+      ai -= (w.rest_density * dp[i]) * grad_sum;
+    }
+    f.a[i] += ai;
+  }
+}
+
+template <int D>
+Wcsph<D>::Wcsph(JsonObject& params, const Scene& scene) : eos_(EquationOfState::read(params, scene, "tait")) {}
+
+template <int D>
+StepReport Wcsph<D>::step(World<D>& w, Real dt_limit_s) {
+  update_neighbors(w);
+  compute_density(w);
+  FluidParticles<D>& f = w.fluid;
+  const std::ptrdiff_t n = std::ptrdiff_t(f.size());
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t i = 0; i < n; ++i) f.p[i] = eos_.pressure(f.rho[i]);
+  compute_nonpressure_acceleration(w);
+  add_pressure_acceleration(w);
+  StepReport report;
+  report.dt_s = cfl_time_step(w, eos_.speed_of_sound, dt_limit_s);
+  integrate_symplectic_euler(w, report.dt_s);
+  return report;
+}
+
+template void add_pressure_acceleration<2>(World<2>&);
+template void add_pressure_acceleration<3>(World<3>&);
+template class Wcsph<2>;
+template class Wcsph<3>;
+
+}  // namespace vslsph

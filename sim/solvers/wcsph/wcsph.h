@@ -1,0 +1,59 @@
+#pragma once
+// Weakly compressible SPH (Becker & Teschner 2007): pressure from an equation
+// of state, symmetric pressure force, CFL-adaptive step, symplectic Euler.
+//
+// Scene parameters ("solver": {"method": "wcsph", ...}):
+//   eos              "tait" (default): p = B ((rho/rho0)^gamma - 1), B = rho0 c^2 / gamma
+//                    "linear": p = k (rho/rho0 - 1), k = rho0 c^2
+//   speed_of_sound   c, m/s; default 10 sqrt(2 |g| H), H the tallest fluid block's top above
+//                    the domain floor (a Mach number of about 0.1, density error about 1%)
+//   stiffness        B or k in Pa, instead of speed_of_sound (not both)
+//   exponent         gamma for Tait, default 7
+//   clamp_negative_pressure  true (default): p = max(p, 0), no tensile instability at the surface
+//
+// Pressure acceleration (variable-h safe, averaged kernel gradient):
+//   a_i -= sum_j m_j (p_i/rho_i^2 + p_j/rho_j^2) gradW_ij
+//        + sum_b rho0 V_b p_i/rho_i^2 gradW_ib     (boundary: Akinci et al. 2012, Eq. 10)
+// The boundary term is the one that matches the boundary part of the density
+// sum, so that fluid-wall contact conserves energy; "pressure mirroring" (a
+// factor 2) does not, and was measured to pump energy into a resting tank.
+
+#include "sim/json_reader.h"
+#include "sim/solver.h"
+
+namespace vslsph {
+
+/// An equation of state p(rho), shared by WCSPH and VSLSPH.
+struct EquationOfState {
+  enum class Kind { kTait, kLinear } kind = Kind::kTait;
+  Real rest_density = 1000;  ///< kg/m^D
+  Real stiffness = 0;        ///< B (Tait) or k (linear), Pa
+  Real exponent = 7;         ///< Tait gamma
+  Real speed_of_sound = 0;   ///< c, m/s (derived from stiffness when given)
+  bool clamp_negative = true;
+
+  Real pressure(Real rho) const;
+  /// Reads eos, speed_of_sound | stiffness, exponent, clamp_negative_pressure.
+  static EquationOfState read(JsonObject& params, const Scene& scene, const char* default_kind);
+};
+
+/// The default speed of sound of a scene: 10 sqrt(2 |g| H) (see above), m/s.
+Real default_speed_of_sound(const Scene& scene);
+
+/// Adds the symmetric pressure acceleration of pressures world.fluid.p to world.fluid.a.
+template <int D>
+void add_pressure_acceleration(World<D>& world);
+
+template <int D>
+class Wcsph final : public Solver<D> {
+ public:
+  Wcsph(JsonObject& params, const Scene& scene);
+  const char* name() const override { return "wcsph"; }
+  StepReport step(World<D>& world, Real dt_limit_s) override;
+  const EquationOfState& eos() const { return eos_; }
+
+ private:
+  EquationOfState eos_;
+};
+
+}  // namespace vslsph

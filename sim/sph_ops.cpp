@@ -1,0 +1,97 @@
+#include "sim/sph_ops.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+namespace vslsph {
+
+template <int D>
+void update_neighbors(World<D>& w) {
+  const auto start = std::chrono::steady_clock::now();
+  w.fluid_grid.build(w.fluid.x, w.fluid.h);
+  w.search.find(w.fluid.x, w.fluid.h, w.fluid_grid, true, &w.fluid_neighbors);
+  w.search.find(w.fluid.x, w.fluid.h, w.boundary_grid, false, &w.boundary_neighbors);
+  w.neighbor_search_s += std::chrono::duration<Real>(std::chrono::steady_clock::now() - start).count();
+}
+
+template <int D>
+void compute_density(World<D>& w) {
+  FluidParticles<D>& f = w.fluid;
+  const BoundaryParticles<D>& b = w.boundary;
+  const Kernel<D>& kernel = w.kernel;
+  const std::ptrdiff_t n = std::ptrdiff_t(f.size());
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t i = 0; i < n; ++i) {
+    const Real hi = f.h[i];
+    Real rho = f.mass[i] * kernel.self_value(hi);
+    for (const Index* it = w.fluid_neighbors.begin(i); it != w.fluid_neighbors.end(i); ++it) {
+      const Index j = *it;
+      rho += f.mass[j] * kernel.pair_value((f.x[i] - f.x[j]).norm(), hi, f.h[j]);
+    }
+    Real boundary = 0;
+    for (const Index* it = w.boundary_neighbors.begin(i); it != w.boundary_neighbors.end(i); ++it) {
+      const Index k = *it;
+      boundary += b.volume[k] * kernel.pair_value((f.x[i] - b.x[k]).norm(), hi, b.h[k]);
+    }
+    f.rho[i] = rho + w.rest_density * boundary;
+  }
+}
+
+template <int D>
+void compute_nonpressure_acceleration(World<D>& w) {
+  std::fill(w.fluid.a.begin(), w.fluid.a.end(), w.gravity);
+  for (auto& effect : w.effects) effect->add_acceleration(w);
+}
+
+template <int D>
+Real max_speed(const World<D>& w) {
+  Real v2 = 0;
+  const std::ptrdiff_t n = std::ptrdiff_t(w.fluid.size());
+#pragma omp parallel for reduction(max : v2) schedule(static)
+  for (std::ptrdiff_t i = 0; i < n; ++i) v2 = std::max(v2, w.fluid.v[i].squaredNorm());
+  return std::sqrt(v2);
+}
+
+template <int D>
+Real cfl_time_step(const World<D>& w, Real acoustic_speed, Real dt_limit) {
+  Real v2 = 0, a2 = 0;
+  const std::ptrdiff_t n = std::ptrdiff_t(w.fluid.size());
+#pragma omp parallel for reduction(max : v2, a2) schedule(static)
+  for (std::ptrdiff_t i = 0; i < n; ++i) {
+    v2 = std::max(v2, w.fluid.v[i].squaredNorm());
+    a2 = std::max(a2, w.fluid.a[i].squaredNorm());
+  }
+  const Real dx = w.spacing();
+  Real dt = w.time.dt_max_s;
+  if (v2 > 0) dt = std::min(dt, w.time.cfl * dx / std::sqrt(v2));
+  if (acoustic_speed > 0) dt = std::min(dt, w.time.cfl * dx / acoustic_speed);
+  if (a2 > 0) dt = std::min(dt, Real(0.25) * std::sqrt(dx / std::sqrt(a2)));
+  for (const auto& effect : w.effects) dt = std::min(dt, effect->max_dt(w));
+  dt = std::max(dt, w.time.dt_min_s);
+  return std::min(dt, dt_limit);
+}
+
+template <int D>
+void integrate_symplectic_euler(World<D>& w, Real dt) {
+  FluidParticles<D>& f = w.fluid;
+  const std::ptrdiff_t n = std::ptrdiff_t(f.size());
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t i = 0; i < n; ++i) {
+    f.v[i] += dt * f.a[i];
+    f.x[i] += dt * f.v[i];
+  }
+}
+
+#define VSLSPH_INSTANTIATE(D)                                           \
+  template void update_neighbors<D>(World<D>&);                         \
+  template void compute_density<D>(World<D>&);                          \
+  template void compute_nonpressure_acceleration<D>(World<D>&);         \
+  template Real max_speed<D>(const World<D>&);                          \
+  template Real cfl_time_step<D>(const World<D>&, Real, Real);          \
+  template void integrate_symplectic_euler<D>(World<D>&, Real);
+VSLSPH_INSTANTIATE(2)
+VSLSPH_INSTANTIATE(3)
+#undef VSLSPH_INSTANTIATE
+
+}  // namespace vslsph

@@ -1,0 +1,1 @@
+# surface: particle frames -> OpenVDB level sets (per-particle radius), meshes.

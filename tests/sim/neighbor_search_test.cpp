@@ -1,0 +1,89 @@
+// The grid neighbour search against brute force, with random h per particle.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <random>
+
+#include "sim/neighbor_search.h"
+
+namespace vslsph {
+namespace {
+
+template <int D>
+void random_cloud(std::size_t n, double h_lo, double h_hi, unsigned seed, VecArray<D>* x, std::vector<Real>* h) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> pos(0.0, 1.0), rad(h_lo, h_hi);
+  x->resize(n);
+  h->resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    for (int d = 0; d < D; ++d) (*x)[i][d] = pos(rng);
+    (*h)[i] = rad(rng);
+  }
+}
+
+// Compares neighbour sets particle by particle (order inside a list is free).
+void expect_same_sets(const NeighborLists& a, const NeighborLists& b) {
+  ASSERT_EQ(a.size(), b.size());
+  std::size_t total = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    std::vector<Index> sa(a.begin(i), a.end(i)), sb(b.begin(i), b.end(i));
+    std::sort(sa.begin(), sa.end());
+    std::sort(sb.begin(), sb.end());
+    ASSERT_EQ(sa, sb) << "neighbours of particle " << i << " differ";
+    total += sa.size();
+  }
+  EXPECT_GT(total, a.size()) << "the test cloud should have several neighbours per particle";
+}
+
+template <int D>
+void check_against_brute_force(double h_lo, double h_hi, unsigned seed) {
+  VecArray<D> x, y;
+  std::vector<Real> h, hy;
+  random_cloud<D>(D == 2 ? 3000 : 4000, h_lo, h_hi, seed, &x, &h);
+  random_cloud<D>(500, h_lo, h_hi, seed + 1, &y, &hy);
+  CellGrid<D> grid, grid_y;
+  grid.build(x, h);
+  grid_y.build(y, hy);
+  NeighborSearch<D> search;
+  NeighborLists fast, slow;
+  search.find(x, h, grid, true, &fast);
+  find_neighbors_brute_force<D>(x, h, x, h, true, &slow);
+  expect_same_sets(fast, slow);
+  // Across two sets: each set's radii matter (the boundary case).
+  search.find(x, h, grid_y, false, &fast);
+  find_neighbors_brute_force<D>(x, h, y, hy, false, &slow);
+  expect_same_sets(fast, slow);
+}
+
+TEST(NeighborSearch, MatchesBruteForce2D) { check_against_brute_force<2>(0.01, 0.06, 1); }
+TEST(NeighborSearch, MatchesBruteForce3D) { check_against_brute_force<3>(0.02, 0.12, 2); }
+TEST(NeighborSearch, MatchesBruteForceWideRange2D) { check_against_brute_force<2>(0.001, 0.2, 3); }
+TEST(NeighborSearch, MatchesBruteForceWideRange3D) { check_against_brute_force<3>(0.005, 0.3, 4); }
+
+TEST(NeighborSearch, RelationIsSymmetric) {
+  VecArray<3> x;
+  std::vector<Real> h;
+  random_cloud<3>(2000, 0.02, 0.15, 7, &x, &h);
+  CellGrid<3> grid;
+  grid.build(x, h);
+  NeighborSearch<3> search;
+  NeighborLists lists;
+  search.find(x, h, grid, true, &lists);
+  for (std::size_t i = 0; i < lists.size(); ++i)
+    for (const Index* j = lists.begin(i); j != lists.end(i); ++j) {
+      ASSERT_NE(*j, Index(i)) << "a particle is listed as its own neighbour";
+      ASSERT_TRUE(std::find(lists.begin(*j), lists.end(*j), Index(i)) != lists.end(*j))
+          << i << " lists " << *j << " but not the reverse";
+    }
+}
+
+TEST(NeighborSearch, RejectsNonFinitePositions) {
+  VecArray<2> x(3, Vec<2>::Zero());
+  x[1][0] = std::numeric_limits<double>::quiet_NaN();
+  std::vector<Real> h(3, 0.1);
+  CellGrid<2> grid;
+  EXPECT_THROW(grid.build(x, h), std::runtime_error);
+}
+
+}  // namespace
+}  // namespace vslsph
