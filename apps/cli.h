@@ -33,5 +33,11 @@ std::unique_ptr<Progress> make_console_progress();
 // Each subcommand registers itself and returns its action.
 Command add_check_command(CLI::App& app);
 Command add_simulate_command(CLI::App& app);
+Command add_surface_command(CLI::App& app);
+Command add_info_command(CLI::App& app);
+Command add_render_command(CLI::App& app);
+Command add_preview_command(CLI::App& app);
+Command add_video_command(CLI::App& app);
+Command add_run_command(CLI::App& app);
 
 }  // namespace vslsph::cli

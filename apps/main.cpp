@@ -15,6 +15,12 @@ int main(int argc, char** argv) {
   const std::vector<cli::Command> commands = {
       cli::add_check_command(app),
       cli::add_simulate_command(app),
+      cli::add_surface_command(app),
+      cli::add_info_command(app),
+      cli::add_render_command(app),
+      cli::add_preview_command(app),
+      cli::add_video_command(app),
+      cli::add_run_command(app),
   };
 
   try {

@@ -89,11 +89,27 @@ Scene parse_scene(const std::string& text, const std::string& file) {
   }
   domain.finish();
 
-  for (JsonObject block : root.objects("fluid", true)) {
+  const std::string scene_dir = std::filesystem::path(file).parent_path().string();
+  // Mesh references fold their files' digests into the checkpoint guard.
+  std::string mesh_keys;
+  // A scene with emitters may start without fluid.
+  for (JsonObject block : root.objects("fluid", !root.has("emitters"))) {
     FluidBlockDesc fluid;
     fluid.field = block.path();
-    if (!block.has("box")) block.fail("box", "missing (expected {\"min\": [...], \"max\": [...]})");
-    fluid.box = read_box(block.object("box"), dim);
+    if (block.has("mesh")) {
+      if (block.has("box")) block.fail("box", "give either \"box\" or \"mesh\", not both");
+      if (dim != 3) block.fail("mesh", "fluid filled from a mesh needs a 3D scene (dimension 3)");
+      auto ref = std::make_shared<MeshRef>(read_mesh_ref(block, scene_dir));
+      const Vec3 lo = ref->mesh->lower(), hi = ref->mesh->upper();
+      fluid.box.min = {lo[0], lo[1], lo[2]};
+      fluid.box.max = {hi[0], hi[1], hi[2]};
+      mesh_keys += mesh_ref_key(*ref) + ";";
+      fluid.mesh = std::move(ref);
+    } else {
+      if (!block.has("box"))
+        block.fail("box", "missing (expected {\"min\": [...], \"max\": [...]}, or \"mesh\": a closed mesh file)");
+      fluid.box = read_box(block.object("box"), dim);
+    }
     fluid.velocity = block.numbers("velocity", dim, std::vector<Real>(dim, 0));
     block.finish();
     if (!box_inside(fluid.box, scene.domain))
@@ -105,6 +121,22 @@ Scene parse_scene(const std::string& text, const std::string& file) {
                          "thinner than one particle spacing (" + std::to_string(scene.spacing()) +
                              " m) in axis " + std::to_string(d) + ": it would hold no particle");
     scene.fluid.push_back(fluid);
+  }
+
+  const std::vector<JsonObject> obstacles = root.objects("obstacles", false);
+  if (!obstacles.empty() && dim != 3)
+    root.fail("obstacles", "mesh obstacles need a 3D scene (dimension 3); 2D scenes have only the domain walls");
+  for (const JsonObject& o : obstacles) {
+    scene.obstacles.push_back(read_obstacle(o, scene_dir));
+    mesh_keys += mesh_ref_key(scene.obstacles.back().mesh) + ";";
+  }
+  if (!mesh_keys.empty()) scene.hash = fnv1a_hex(scene.hash + mesh_keys);
+  for (const JsonObject& e : root.objects("emitters", false)) {
+    EmitterDesc em = read_emitter(e, scene.dimension);
+    for (std::size_t d = 0; d < dim; ++d)
+      if (em.position[d] < scene.domain.min[d] || em.position[d] > scene.domain.max[d])
+        throw InputError(file, em.field + ".position", "lies outside the domain box");
+    scene.emitters.push_back(em);
   }
 
   JsonObject time = root.object("time");

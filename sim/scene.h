@@ -9,7 +9,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include "sim/emitters/emitter.h"
 #include "sim/kernels.h"
+#include "sim/mesh/mesh_desc.h"
 #include "sim/types.h"
 
 namespace vslsph {
@@ -19,7 +21,8 @@ struct BoxDesc {
 };
 
 struct FluidBlockDesc {
-  BoxDesc box;
+  BoxDesc box;                 ///< for a mesh block: the mesh's bounding box
+  std::shared_ptr<const MeshRef> mesh;  ///< non-null: fill the inside of this closed mesh (3D)
   std::vector<Real> velocity;  ///< initial velocity, m/s (D numbers)
   std::string field;           ///< where it was given, e.g. "fluid[1]"
 };
@@ -58,6 +61,8 @@ struct Scene {
   BoxDesc domain;             ///< simulation box, m; particles leaving it are removed
   bool domain_walls = true;   ///< sample the domain box's faces as boundary particles
   std::vector<FluidBlockDesc> fluid;
+  std::vector<ObstacleDesc> obstacles;  ///< meshes sampled as boundary particles (3D only)
+  std::vector<EmitterDesc> emitters;
   TimeDesc time;
   SolverDesc solver;
   std::vector<EffectDesc> effects;

@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "sim/mesh/boundary_cache.h"
+#include "sim/mesh/obstacle_set.h"
 #include "sim/neighbor_search.h"
 
 namespace vslsph {
@@ -19,7 +21,15 @@ FluidParticles<D> seed_fluid(const Scene& scene) {
   FluidParticles<D> p;
   const Real s = scene.spacing();
   const Real mass = scene.rest_density * std::pow(s, Real(D));
+  // Lattice sites inside an obstacle (outside every container), or closer than
+  // one spacing to an obstacle's surface, hold no fluid; mesh blocks keep only
+  // the sites inside their closed mesh.
+  std::unique_ptr<ObstacleSet> obstacles;
+  if constexpr (D == 3)
+    if (!scene.obstacles.empty()) obstacles = std::make_unique<ObstacleSet>(scene.obstacles);
   for (const FluidBlockDesc& block : scene.fluid) {
+    std::unique_ptr<MeshQuery> region;
+    if (block.mesh) region = std::make_unique<MeshQuery>(*block.mesh->mesh);
     const auto n = lattice_counts<D>(block.box, s);
     const Vec<D> lo = to_vec<D>(block.box.min);
     const Vec<D> vel = to_vec<D>(block.velocity);
@@ -31,6 +41,10 @@ FluidParticles<D> seed_fluid(const Scene& scene) {
       for (int d = 0; d < D; ++d) {
         pos[d] = lo[d] + (Real(rest % n[d]) + Real(0.5)) * s;
         rest /= n[d];
+      }
+      if constexpr (D == 3) {
+        if (region && !region->inside(pos)) continue;
+        if (obstacles && !obstacles->fluid_allowed(pos, s)) continue;
       }
       p.x.push_back(pos);
       p.v.push_back(vel);
@@ -49,6 +63,9 @@ FluidParticles<D> seed_fluid(const Scene& scene) {
 }
 
 std::size_t count_fluid_particles(const Scene& scene) {
+  bool meshes = !scene.obstacles.empty();
+  for (const FluidBlockDesc& block : scene.fluid) meshes = meshes || block.mesh;
+  if (meshes) return seed_fluid<3>(scene).size();
   std::size_t total = 0;
   for (const FluidBlockDesc& block : scene.fluid) {
     std::size_t n = 1;
@@ -95,9 +112,13 @@ BoxDesc wall_layer_box(const Scene& scene) {
 }
 
 std::size_t count_boundary_particles(const Scene& scene) {
-  if (!scene.domain_walls) return 0;
-  return scene.dimension == 2 ? sample_box_surface<2>(wall_layer_box(scene), scene.spacing()).size()
-                              : sample_box_surface<3>(wall_layer_box(scene), scene.spacing()).size();
+  std::size_t n = 0;
+  if (scene.domain_walls)
+    n = scene.dimension == 2 ? sample_box_surface<2>(wall_layer_box(scene), scene.spacing()).size()
+                             : sample_box_surface<3>(wall_layer_box(scene), scene.spacing()).size();
+  for (const ObstacleDesc& o : scene.obstacles)
+    n += obstacle_boundary_samples(o.mesh, scene.spacing(), boundary_cache_dir()).size();
+  return n;
 }
 
 template <int D>
@@ -136,6 +157,11 @@ template <int D>
 BoundaryParticles<D> build_boundary(const Scene& scene, const Kernel<D>& kernel) {
   BoundaryParticles<D> b;
   if (scene.domain_walls) b.x = sample_box_surface<D>(wall_layer_box(scene), scene.spacing());
+  // Obstacle and container meshes: one layer of particles on the surface at the
+  // fluid spacing (sim/mesh/surface_sampling.h), cached per mesh + spacing.
+  if constexpr (D == 3)
+    for (const ObstacleDesc& o : scene.obstacles)
+      for (const Vec3& x : obstacle_boundary_samples(o.mesh, scene.spacing(), boundary_cache_dir())) b.x.push_back(x);
   b.h.assign(b.x.size(), scene.support());
   compute_boundary_volumes(&b, kernel, scene.spacing());
   return b;

@@ -15,7 +15,8 @@ namespace vslsph {
 namespace {
 
 constexpr char kCheckpointMagic[8] = {'V', 'S', 'L', 'S', 'P', 'H', 'C', 'K'};
-constexpr std::uint32_t kCheckpointVersion = 1;
+// Version 2: emitter state (next particle id, layers emitted) after the solver state.
+constexpr std::uint32_t kCheckpointVersion = 2;
 
 template <typename T>
 void put(std::ostream& out, const T& value) {
@@ -58,6 +59,15 @@ Simulation<D>::Simulation(const Scene& scene, const std::string& solver_override
   const BoxDesc keep_box = wall_layer_box(scene);
   domain_min_ = to_vec<D>(keep_box.min);
   domain_max_ = to_vec<D>(keep_box.max);
+  for (const EmitterDesc& e : scene.emitters) emitters_.emplace_back(e, scene.spacing());
+  next_id_ = Index(w.fluid.size());
+}
+
+template <int D>
+std::size_t Simulation<D>::emitted() const {
+  std::size_t n = 0;
+  for (const Emitter<D>& e : emitters_) n += std::size_t(e.layers_emitted()) * e.layer_size();
+  return n;
 }
 
 template <int D>
@@ -99,6 +109,14 @@ StepReport Simulation<D>::step(Real dt_limit_s) {
     w.fluid.compact(keep);
     solver_->on_compact(keep);
     removed_ += outside;
+  }
+
+  // Emitters add the layers due by the step's end (sim/emitters/emitter.h).
+  if (!emitters_.empty()) {
+    const std::size_t before = w.fluid.size();
+    const Real mass = w.rest_density * std::pow(w.spacing(), Real(D));
+    for (Emitter<D>& e : emitters_) e.emit(w.time_s, mass, scene_.support(), w.rest_density, &w.fluid, &next_id_);
+    if (w.fluid.size() > before) solver_->on_append(w.fluid.size() - before);
   }
   return report;
 }
@@ -206,6 +224,9 @@ void Simulation<D>::save_checkpoint(std::ostream& out, int frame) const {
   const std::string blob = solver_state.str();
   put(out, std::uint64_t(blob.size()));
   out.write(blob.data(), std::streamsize(blob.size()));
+  put(out, std::uint64_t(next_id_));
+  put(out, std::uint32_t(emitters_.size()));
+  for (const Emitter<D>& e : emitters_) put(out, std::uint64_t(e.layers_emitted()));
 }
 
 template <int D>
@@ -253,6 +274,17 @@ int Simulation<D>::load_checkpoint(std::istream& in) {
   if (!in) throw std::runtime_error("checkpoint is truncated");
   std::istringstream solver_state(blob);
   solver_->load_state(solver_state);
+  std::uint64_t next_id = 0;
+  std::uint32_t emitter_count = 0;
+  get(in, next_id);
+  get(in, emitter_count);
+  if (emitter_count != emitters_.size()) throw std::runtime_error("checkpoint has another number of emitters");
+  for (Emitter<D>& e : emitters_) {
+    std::uint64_t layers = 0;
+    get(in, layers);
+    e.set_layers_emitted(layers);
+  }
+  next_id_ = Index(next_id);
   w.time_s = time;
   w.step = step;
   removed_ = removed;
@@ -262,6 +294,10 @@ int Simulation<D>::load_checkpoint(std::istream& in) {
 SceneSummary summarize_scene(const Scene& scene, const std::string& solver_override) {
   SceneSummary s;
   s.fluid_particles = count_fluid_particles(scene);
+  // Emitters: everything they emit by the scene's end time.
+  for (const EmitterDesc& e : scene.emitters)
+    s.fluid_particles += scene.dimension == 2 ? Emitter<2>(e, scene.spacing()).particles_due(scene.time.end_s)
+                                              : Emitter<3>(e, scene.spacing()).particles_due(scene.time.end_s);
   s.boundary_particles = count_boundary_particles(scene);
   s.frames = scene.frame_count();
   s.support_m = scene.support();

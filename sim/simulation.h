@@ -8,6 +8,7 @@
 #include <memory>
 #include <string>
 
+#include "sim/emitters/emitter.h"
 #include "sim/progress.h"
 #include "sim/solver.h"
 #include "sim/world.h"
@@ -50,6 +51,9 @@ class Simulation {
   Solver<D>& solver() { return *solver_; }
   const Scene& scene() const { return scene_; }
   long removed() const { return removed_; }
+  const std::vector<Emitter<D>>& emitters() const { return emitters_; }
+  /// Particles the emitters have added so far.
+  std::size_t emitted() const;
 
   /// One solver step of at most dt_limit_s; then removes particles that left
   /// the domain and checks for non-finite state (throws std::runtime_error).
@@ -71,6 +75,8 @@ class Simulation {
   Vec<D> domain_min_, domain_max_;
   long removed_ = 0;
   bool initialized_ = false;
+  std::vector<Emitter<D>> emitters_;
+  Index next_id_ = 0;  ///< id of the next emitted particle
 };
 
 /// Counts and estimates that `vslsph check` prints, without simulating.

@@ -18,6 +18,33 @@ struct StepReport {
   int iterations = 0;  ///< pressure-solver iterations (0 for non-iterative solvers)
 };
 
+/// Convergence control of an iterative pressure solver (PCISPH, IISPH, DFSPH):
+/// iterate until the mean compression error mean_i max(rho*_i/rho0 - 1, 0) of
+/// the predicted densities is at most max_error, and at least min_iterations,
+/// at most max_iterations times. Scene keys (in the "solver" object):
+///   <prefix>max_error_percent  default `percent` (SPlisHSPlasH's maxError: 0.01 %)
+///   <prefix>min_iterations     default `min_iterations`
+///   <prefix>max_iterations     default 100
+struct IterationControl {
+  Real max_error = 1e-4;  ///< fraction of rho0
+  int min_iterations = 2;
+  int max_iterations = 100;
+
+  static IterationControl read(JsonObject& params, const std::string& prefix, Real percent, int min_iterations) {
+    IterationControl c;
+    c.max_error = params.positive(prefix + "max_error_percent", percent) / 100;
+    c.min_iterations = int(params.integer(prefix + "min_iterations", min_iterations, 0, 10000));
+    c.max_iterations = int(params.integer(prefix + "max_iterations", 100, 1, 100000));
+    if (c.max_iterations < c.min_iterations)
+      params.fail(prefix + "max_iterations", "must be at least " + prefix + "min_iterations");
+    return c;
+  }
+  /// True when iteration number `done` (1-based, just finished) may end the loop.
+  bool done(int iterations_done, Real error) const {
+    return iterations_done >= max_iterations || (iterations_done >= min_iterations && error <= max_error);
+  }
+};
+
 template <int D>
 class Solver {
  public:
@@ -34,6 +61,8 @@ class Solver {
   /// when they are re-sorted (order[k] = old index) or removed.
   virtual void on_permute(const std::vector<Index>& order) {}
   virtual void on_compact(const std::vector<char>& keep) {}
+  /// `count` particles were appended at the end (emitters), after a step.
+  virtual void on_append(std::size_t count) {}
   /// Solver state kept across steps, for exact checkpoints.
   virtual void save_state(std::ostream& out) const {}
   virtual void load_state(std::istream& in) {}

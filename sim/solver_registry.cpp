@@ -3,6 +3,10 @@
 
 #include "sim/effects/viscosity_standard.h"
 #include "sim/solver.h"
+#include "sim/solvers/dfsph/dfsph.h"
+#include "sim/solvers/iisph/iisph.h"
+#include "sim/solvers/pcisph/pcisph.h"
+#include "sim/solvers/vslsph/vslsph.h"
 #include "sim/solvers/wcsph/wcsph.h"
 
 namespace vslsph {
@@ -21,6 +25,10 @@ template <int D>
 std::vector<SolverEntry<D>> solver_table() {
   return {
       {"wcsph", [](JsonObject& p, const Scene& s) { return std::make_unique<Wcsph<D>>(p, s); }},
+      {"pcisph", [](JsonObject& p, const Scene& s) { return std::make_unique<Pcisph<D>>(p, s); }},
+      {"iisph", [](JsonObject& p, const Scene& s) { return std::make_unique<Iisph<D>>(p, s); }},
+      {"dfsph", [](JsonObject& p, const Scene& s) { return std::make_unique<Dfsph<D>>(p, s); }},
+      {"vslsph", [](JsonObject& p, const Scene& s) { return std::make_unique<Vslsph<D>>(p, s); }},
   };
 }
 

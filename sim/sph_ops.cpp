@@ -83,13 +83,46 @@ void integrate_symplectic_euler(World<D>& w, Real dt) {
   }
 }
 
+template <int D>
+std::pair<Real, Real> prototype_gradient_sums(const Kernel<D>& kernel, Real spacing, Real h) {
+  const int reach = int(std::ceil(h / spacing)) + 1;
+  Vec<D> sum = Vec<D>::Zero();
+  Real sum_sq = 0;
+  auto visit = [&](const Vec<D>& x) {
+    const Real r = x.norm();
+    if (r <= 0 || r >= h) return;
+    const Vec<D> g = kernel.gradient(x, r, h);
+    sum += g;
+    sum_sq += g.squaredNorm();
+  };
+  for (int a = -reach; a <= reach; ++a)
+    for (int b = -reach; b <= reach; ++b) {
+      if constexpr (D == 2) {
+        visit(Vec<D>(a * spacing, b * spacing));
+      } else {
+        for (int c = -reach; c <= reach; ++c) visit(Vec<D>(a * spacing, b * spacing, c * spacing));
+      }
+    }
+  return {sum.squaredNorm(), sum_sq};
+}
+
+Real mean_compression_error(const std::vector<Real>& rho, Real rest_density) {
+  if (rho.empty()) return 0;
+  // Serial on purpose: a fixed summation order keeps iteration counts (and so
+  // resumed runs) reproducible; it costs well under 1 ms at 10^5 particles.
+  Real sum = 0;
+  for (Real r : rho) sum += std::max(r / rest_density - Real(1), Real(0));
+  return sum / Real(rho.size());
+}
+
 #define VSLSPH_INSTANTIATE(D)                                           \
   template void update_neighbors<D>(World<D>&);                         \
   template void compute_density<D>(World<D>&);                          \
   template void compute_nonpressure_acceleration<D>(World<D>&);         \
   template Real max_speed<D>(const World<D>&);                          \
   template Real cfl_time_step<D>(const World<D>&, Real, Real);          \
-  template void integrate_symplectic_euler<D>(World<D>&, Real);
+  template void integrate_symplectic_euler<D>(World<D>&, Real);         \
+  template std::pair<Real, Real> prototype_gradient_sums<D>(const Kernel<D>&, Real, Real);
 VSLSPH_INSTANTIATE(2)
 VSLSPH_INSTANTIATE(3)
 #undef VSLSPH_INSTANTIATE

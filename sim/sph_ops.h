@@ -3,6 +3,8 @@
 // pressure treatment: neighbour update, density, non-pressure forces, CFL step
 // and symplectic Euler integration (Li et al. 2023, Eq. 6-7).
 
+#include <utility>
+
 #include "sim/world.h"
 
 namespace vslsph {
@@ -36,5 +38,35 @@ Real cfl_time_step(const World<D>& world, Real acoustic_speed, Real dt_limit);
 /// Symplectic Euler: v += a dt, then x += v dt (Li et al. 2023, Eq. 6-7).
 template <int D>
 void integrate_symplectic_euler(World<D>& world, Real dt);
+
+/// sum_b V_b gradW(x - x_b) over fluid particle i's boundary neighbours, with
+/// the pair kernel of h_i and h_b, in 1/m (m^D/m^(D+1)). Evaluated at `x`
+/// (x_i itself, or a predicted position for PCISPH). Every pressure solver's
+/// Akinci boundary term is rho0 * coefficient_i * this sum (single term, no
+/// pressure mirroring: see sim/solvers/wcsph/wcsph.h).
+template <int D>
+Vec<D> boundary_volume_gradient(const World<D>& world, std::size_t i, const Vec<D>& x) {
+  Vec<D> sum = Vec<D>::Zero();
+  const Real hi = world.fluid.h[i];
+  for (const Index* it = world.boundary_neighbors.begin(i); it != world.boundary_neighbors.end(i); ++it) {
+    const Index k = *it;
+    const Vec<D> xik = x - world.boundary.x[k];
+    sum += world.boundary.volume[k] * world.kernel.pair_gradient(xik, xik.norm(), hi, world.boundary.h[k]);
+  }
+  return sum;
+}
+
+/// Gradient sums over a full lattice neighbourhood of spacing `spacing`
+/// around a particle of support h (the "prototype particle" of Solenthaler &
+/// Pajarola 2009): |sum_j gradW_ij|^2 and sum_j |gradW_ij|^2, in 1/m^(2D+2).
+/// PCISPH's delta and DFSPH's factor threshold are built from them.
+template <int D>
+std::pair<Real, Real> prototype_gradient_sums(const Kernel<D>& kernel, Real spacing, Real h);
+
+/// Mean compression error over the fluid, mean_i max(rho_i / rho0 - 1, 0),
+/// of densities `rho` (kg/m^D): the measure of stats.csv's density_err_mean
+/// and of the iterative solvers' targets (SPlisHSPlasH's convention: the
+/// free-surface deficit is not an error).
+Real mean_compression_error(const std::vector<Real>& rho, Real rest_density);
 
 }  // namespace vslsph

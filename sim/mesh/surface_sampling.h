@@ -1,0 +1,44 @@
+#pragma once
+// Boundary particles on a mesh surface at a target spacing s (the fluid
+// spacing 2 r or finer), for the Akinci et al. 2012 boundary model.
+//
+// Method (Poisson-disk sample elimination with feature priority, then
+// tangential relaxation):
+//  1. Feature edges are the mesh's open or non-manifold edges and those whose
+//     dihedral angle exceeds `feature_angle_deg`; corners are vertices where
+//     feature edges end, branch or turn sharply. Corners are sampled first,
+//     then points along feature edges at s, so sharp edges and thin features
+//     (a blade thinner than s has two feature edges) are covered by a row of
+//     particles exactly on the edge.
+//  2. Dense candidates on every triangle (a barycentric lattice at s / 6) are
+//     visited in a fixed pseudo-random order and kept when no kept sample lies
+//     within `min_distance_factor` * s (greedy Poisson-disk elimination; the
+//     result is maximal: no surface point is further than that from a sample).
+//  3. A few iterations of short-range repulsion move the surface samples
+//     (never corner or edge samples) along the surface, each step projected
+//     back onto the mesh, which evens out the spacing towards a hexagonal
+//     pattern (Turk 1992, "Re-tiling polygonal surfaces").
+// Deterministic: the same mesh and spacing give the same samples.
+
+#include <vector>
+
+#include "sim/mesh/triangle_mesh.h"
+
+namespace vslsph {
+
+struct SurfaceSamplingOptions {
+  Real spacing = 0;                  ///< target distance between neighbouring samples, m
+  Real feature_angle_deg = 30;       ///< dihedral angle above which an edge is sharp
+  Real min_distance_factor = 0.85;   ///< Poisson-disk radius / spacing
+  int relax_iterations = 8;
+};
+
+/// What the sampler made, for tests and messages.
+struct SurfaceSamples {
+  std::vector<Vec3> points;
+  std::size_t corners = 0, edge_points = 0;  ///< the first corners + edge_points points are fixed
+};
+
+SurfaceSamples sample_surface(const TriMesh& mesh, const SurfaceSamplingOptions& options);
+
+}  // namespace vslsph

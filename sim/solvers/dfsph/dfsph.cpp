@@ -1,0 +1,208 @@
+#include "sim/solvers/dfsph/dfsph.h"
+
+#include <algorithm>
+#include <istream>
+#include <ostream>
+#include <stdexcept>
+
+#include "sim/sph_ops.h"
+
+namespace vslsph {
+namespace {
+Real mean_of(const std::vector<Real>& v) {
+  Real sum = 0;  // serial: a fixed order keeps iteration counts reproducible
+  for (Real x : v) sum += x;
+  return v.empty() ? Real(0) : sum / Real(v.size());
+}
+}  // namespace
+
+template <int D>
+Dfsph<D>::Dfsph(JsonObject& params, const Scene&)
+    : density_(IterationControl::read(params, "", 0.01, 2)),
+      divergence_(IterationControl::read(params, "divergence_", 0.1, 1)) {
+  divergence_solver_ = params.boolean("divergence_solver", true);
+  warm_start_ = params.boolean("warm_start", true);
+}
+
+// source_[i]: divergence solve: max(Drho_i, 0) dt / rho0 (dimensionless), zero for sparse particles;
+// density solve: max(rho*_i - rho0, 0) / rho0.
+template <int D>
+void Dfsph<D>::compute_source(World<D>& w, Real dt, bool divergence) {
+  const FluidParticles<D>& f = w.fluid;
+  const BoundaryParticles<D>& b = w.boundary;
+  const Real rho0 = w.rest_density;
+  const Index min_neighbors = D == 3 ? 20 : 7;
+  const std::ptrdiff_t sn = std::ptrdiff_t(f.size());
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t i = 0; i < sn; ++i) {
+    if (divergence && neighbor_count_[i] < min_neighbors) {
+      source_[i] = 0;
+      continue;
+    }
+    Real drho = 0;
+    for (const Index* jt = w.fluid_neighbors.begin(i); jt != w.fluid_neighbors.end(i); ++jt) {
+      const Index j = *jt;
+      const Vec<D> xij = f.x[i] - f.x[j];
+      drho += f.mass[j] * (v_[i] - v_[j]).dot(w.kernel.pair_gradient(xij, xij.norm(), f.h[i], f.h[j]));
+    }
+    for (const Index* kt = w.boundary_neighbors.begin(i); kt != w.boundary_neighbors.end(i); ++kt) {
+      const Index k = *kt;
+      const Vec<D> xik = f.x[i] - b.x[k];
+      drho += rho0 * b.volume[k] * v_[i].dot(w.kernel.pair_gradient(xik, xik.norm(), f.h[i], b.h[k]));
+    }
+    if (divergence) source_[i] = std::max(drho, Real(0)) * dt / rho0;
+    else source_[i] = std::max(f.rho[i] + dt * drho - rho0, Real(0)) / rho0;
+  }
+}
+
+template <int D>
+int Dfsph<D>::solve(World<D>& w, Real dt, bool divergence, std::vector<Real>* warm) {
+  const FluidParticles<D>& f = w.fluid;
+  const Real rho0 = w.rest_density;
+  const std::size_t n = f.size();
+  const std::ptrdiff_t sn = std::ptrdiff_t(n);
+  const IterationControl& control = divergence ? divergence_ : density_;
+  // kappa = (rho* - rho0) alpha / dt^2 (density) and kappa^v = Drho alpha / dt
+  // (divergence) are both rho0 source alpha / dt^2 with the sources above.
+  const Real scale = rho0 / (dt * dt);
+  const Real warm_scale = divergence ? 1 / dt : 1 / (dt * dt);
+  // Velocity correction for k_i = kappa_i / rho_i (m^(2+D) / (kg s^2)).
+  auto correct = [&](const std::vector<Real>& k) {
+#pragma omp parallel for schedule(static)
+    for (std::ptrdiff_t i = 0; i < sn; ++i) {
+      Vec<D> dv = Vec<D>::Zero();
+      for (const Index* jt = w.fluid_neighbors.begin(i); jt != w.fluid_neighbors.end(i); ++jt) {
+        const Index j = *jt;
+        const Real kij = k[i] + k[j];
+        if (kij == 0) continue;
+        const Vec<D> xij = f.x[i] - f.x[j];
+        dv -= (f.mass[j] * kij) * w.kernel.pair_gradient(xij, xij.norm(), f.h[i], f.h[j]);
+      }
+      if (k[i] != 0) dv -= (rho0 * k[i]) * boundary_volume_gradient(w, std::size_t(i), f.x[i]);
+      v_[i] += dt * dv;
+    }
+  };
+  std::vector<Real> total(n, Real(0));  // kappa / rho, summed over the warm start and the iterations
+  if (warm_start_ && warm->size() == n) {
+#pragma omp parallel for schedule(static)
+    for (std::ptrdiff_t i = 0; i < sn; ++i) total[i] = (*warm)[i] * warm_scale / f.rho[i];
+    correct(total);
+  }
+  compute_source(w, dt, divergence);
+  Real error = mean_of(source_);
+  int it = 0;
+  while (it < control.max_iterations && (it < control.min_iterations || error > control.max_error)) {
+#pragma omp parallel for schedule(static)
+    for (std::ptrdiff_t i = 0; i < sn; ++i) {
+      kappa_[i] = scale * source_[i] * alpha_[i] / f.rho[i];
+      total[i] += kappa_[i];
+    }
+    correct(kappa_);
+    compute_source(w, dt, divergence);
+    error = mean_of(source_);
+    ++it;
+  }
+  warm->resize(n);
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t i = 0; i < sn; ++i) (*warm)[i] = total[i] * f.rho[i] / warm_scale;
+  if (!divergence) last_density_error_ = error;
+  return it;
+}
+
+template <int D>
+StepReport Dfsph<D>::step(World<D>& w, Real dt_limit_s) {
+  update_neighbors(w);
+  compute_density(w);
+  FluidParticles<D>& f = w.fluid;
+  const std::size_t n = f.size();
+  const std::ptrdiff_t sn = std::ptrdiff_t(n);
+  const Real rho0 = w.rest_density;
+  alpha_.resize(n);
+  kappa_.resize(n);
+  source_.resize(n);
+  neighbor_count_.resize(n);
+  StepReport report;
+  if (n == 0) {
+    report.dt_s = std::min(w.time.dt_max_s, dt_limit_s);
+    return report;
+  }
+  // Factor alpha_i (Eq. 8), with a floor on the denominator at 1e-6 of a full
+  // neighbourhood's value so that nearly isolated particles get alpha = 0.
+  const auto [gs, sg] = prototype_gradient_sums(w.kernel, w.spacing(), f.h0[0]);
+  const Real floor = Real(1e-6) * f.mass[0] * f.mass[0] * (gs + sg);
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t i = 0; i < sn; ++i) {
+    Vec<D> sum = Vec<D>::Zero();
+    Real sum_sq = 0;
+    for (const Index* jt = w.fluid_neighbors.begin(i); jt != w.fluid_neighbors.end(i); ++jt) {
+      const Index j = *jt;
+      const Vec<D> xij = f.x[i] - f.x[j];
+      const Vec<D> g = f.mass[j] * w.kernel.pair_gradient(xij, xij.norm(), f.h[i], f.h[j]);
+      sum += g;
+      sum_sq += g.squaredNorm();
+    }
+    sum += rho0 * boundary_volume_gradient(w, std::size_t(i), f.x[i]);
+    const Real denom = sum.squaredNorm() + sum_sq;
+    alpha_[i] = denom > floor ? f.rho[i] / denom : Real(0);
+    neighbor_count_[i] = w.fluid_neighbors.count(std::size_t(i)) + w.boundary_neighbors.count(std::size_t(i));
+  }
+  compute_nonpressure_acceleration(w);
+  const Real dt = cfl_time_step(w, 0, dt_limit_s);
+  report.dt_s = dt;
+  v_ = f.v;
+  last_divergence_iterations_ = divergence_solver_ ? solve(w, dt, true, &warm_divergence_) : 0;
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t i = 0; i < sn; ++i) v_[i] += dt * f.a[i];
+  last_density_iterations_ = solve(w, dt, false, &warm_density_);
+  report.iterations = last_divergence_iterations_ + last_density_iterations_;
+  // Hand the corrected velocity to the shared integrator as an acceleration.
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t i = 0; i < sn; ++i) f.a[i] = (v_[i] - f.v[i]) / dt;
+  integrate_symplectic_euler(w, dt);
+  return report;
+}
+
+template <int D>
+void Dfsph<D>::on_permute(const std::vector<Index>& order) {
+  if (warm_density_.size() == order.size()) permute_array(warm_density_, order);
+  if (warm_divergence_.size() == order.size()) permute_array(warm_divergence_, order);
+}
+
+template <int D>
+void Dfsph<D>::on_compact(const std::vector<char>& keep) {
+  if (warm_density_.size() == keep.size()) compact_array(warm_density_, keep);
+  if (warm_divergence_.size() == keep.size()) compact_array(warm_divergence_, keep);
+}
+
+namespace {
+void write_reals(std::ostream& out, const std::vector<Real>& v) {
+  const std::uint64_t n = v.size();
+  out.write(reinterpret_cast<const char*>(&n), sizeof n);
+  out.write(reinterpret_cast<const char*>(v.data()), std::streamsize(n * sizeof(Real)));
+}
+void read_reals(std::istream& in, std::vector<Real>* v) {
+  std::uint64_t n = 0;
+  in.read(reinterpret_cast<char*>(&n), sizeof n);
+  if (!in || n > (std::uint64_t(1) << 34)) throw std::runtime_error("dfsph checkpoint state is corrupt");
+  v->resize(n);
+  in.read(reinterpret_cast<char*>(v->data()), std::streamsize(n * sizeof(Real)));
+  if (!in) throw std::runtime_error("dfsph checkpoint state is truncated");
+}
+}  // namespace
+
+template <int D>
+void Dfsph<D>::save_state(std::ostream& out) const {
+  write_reals(out, warm_density_);
+  write_reals(out, warm_divergence_);
+}
+
+template <int D>
+void Dfsph<D>::load_state(std::istream& in) {
+  read_reals(in, &warm_density_);
+  read_reals(in, &warm_divergence_);
+}
+
+template class Dfsph<2>;
+template class Dfsph<3>;
+
+}  // namespace vslsph

@@ -1,0 +1,74 @@
+#pragma once
+// Divergence-free SPH (Bender & Koschier 2015; 2017, Algorithms 1-3): a
+// divergence-free solver and a constant-density solver, both Jacobi-style
+// velocity corrections with the stiffness factor alpha_i, with Akinci
+// boundaries as in SPlisHSPlasH's TimeStepDFSPH. Fixed h. One step:
+//   neighbours, densities and
+//     alpha_i = rho_i / (|sum_j m_j gradW_ij + rho0 sum_b V_b gradW_ib|^2 + sum_j |m_j gradW_ij|^2)   (Eq. 8)
+//   non-pressure accelerations and dt (CFL, no acoustic limit);
+//   divergence solver on v (Alg. 2): Drho_i = sum_j m_j v_ij . gradW_ij + rho0 sum_b V_b v_i . gradW_ib,
+//     kappa^v_i = Drho_i alpha_i / dt,
+//     v_i -= dt [sum_j m_j (kappa^v_i/rho_i + kappa^v_j/rho_j) gradW_ij + rho0 sum_b V_b kappa^v_i/rho_i gradW_ib]
+//     until mean_i max(Drho_i, 0) dt / rho0 <= max_divergence_error;
+//   v* = v + dt a; density solver on v* (Alg. 3): rho*_i = rho_i + dt [sum_j m_j v*_ij . gradW_ij
+//     + rho0 sum_b V_b v*_i . gradW_ib], kappa_i = max(rho*_i - rho0, 0) alpha_i / dt^2, the same velocity
+//     correction, until mean_i max(rho*_i/rho0 - 1, 0) <= max_error;
+//   x += dt v* (the corrections are passed to the shared symplectic Euler as an acceleration).
+// Safeguards taken from SPlisHSPlasH: Drho_i and rho*_i - rho0 are clamped at zero (the solvers only
+// push apart; the free surface has no deficit error), and a particle with fewer than 20 (3D) / 7 (2D)
+// neighbours takes no part in the divergence solve. Both solvers are warm-started with the sum of the
+// last step's kappas (Bender & Koschier 2017, Sec. 4.4), stored dt-free (kappa dt^2, kappa^v dt) and
+// kept with the particles (re-sorting, removal, checkpoints).
+//
+// Scene parameters ("solver": {"method": "dfsph", ...}):
+//   max_error_percent               density target, % of rho0, default 0.01 (SPlisHSPlasH's maxError)
+//   min_iterations / max_iterations default 2 / 100
+//   divergence_solver               default true
+//   divergence_max_error_percent    mean Drho dt / rho0 target, %, default 0.1 (SPlisHSPlasH's maxErrorV)
+//   divergence_min_iterations / divergence_max_iterations   default 1 / 100
+//   warm_start                      default true
+
+#include <vector>
+
+#include "sim/json_reader.h"
+#include "sim/solver.h"
+
+namespace vslsph {
+
+template <int D>
+class Dfsph final : public Solver<D> {
+ public:
+  Dfsph(JsonObject& params, const Scene& scene);
+  Dfsph(const IterationControl& density, const IterationControl& divergence, bool divergence_solver,
+        bool warm_start)
+      : density_(density), divergence_(divergence), divergence_solver_(divergence_solver), warm_start_(warm_start) {}
+  const char* name() const override { return "dfsph"; }
+  StepReport step(World<D>& world, Real dt_limit_s) override;
+  void on_permute(const std::vector<Index>& order) override;
+  void on_compact(const std::vector<char>& keep) override;
+  void save_state(std::ostream& out) const override;
+  void load_state(std::istream& in) override;
+
+  Real last_density_error() const { return last_density_error_; }
+  int last_density_iterations() const { return last_density_iterations_; }
+  int last_divergence_iterations() const { return last_divergence_iterations_; }
+
+ private:
+  /// One solve (density or divergence). Returns the iteration count.
+  int solve(World<D>& w, Real dt, bool divergence, std::vector<Real>* warm);
+  void compute_source(World<D>& w, Real dt, bool divergence);
+
+  IterationControl density_, divergence_;
+  bool divergence_solver_ = true, warm_start_ = true;
+  Real last_density_error_ = 0;
+  int last_density_iterations_ = 0, last_divergence_iterations_ = 0;
+  // Persistent, per particle in storage order: warm starts kappa dt^2 (m^2)
+  // and kappa^v dt (m^2/s).
+  std::vector<Real> warm_density_, warm_divergence_;
+  // Scratch.
+  VecArray<D> v_;
+  std::vector<Real> alpha_, kappa_, source_;
+  std::vector<Index> neighbor_count_;
+};
+
+}  // namespace vslsph
