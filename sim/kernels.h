@@ -83,6 +83,48 @@ class Kernel {
     return k * (d2 + Real(D - 1) * d1_over_q);
   }
 
+  /// Constants of one support radius, so that loops over a particle's
+  /// neighbours divide once per particle rather than once per pair.
+  struct Radius {
+    Real h = 1, inv_h = 1, norm = 1, norm_over_h = 1;
+  };
+  Radius radius(Real h) const {
+    Radius c;
+    c.h = h;
+    c.inv_h = Real(1) / h;
+    c.norm = norm(h);
+    c.norm_over_h = c.norm * c.inv_h;
+    return c;
+  }
+
+  /// W(r, h) and dW/dr together (one evaluation of the shared terms).
+  void value_and_derivative(Real r, Real h, Real* w, Real* dw) const {
+    value_and_derivative(r, radius(h), w, dw);
+  }
+  void value_and_derivative(Real r, const Radius& c, Real* w, Real* dw) const {
+    const Real q = r * c.inv_h;
+    if (q >= Real(1)) {
+      *w = *dw = Real(0);
+      return;
+    }
+    const Real k = c.norm;
+    if (kind_ == KernelKind::kCubicSpline) {
+      if (q <= Real(0.5)) {
+        *w = k * (Real(6) * q * q * (q - Real(1)) + Real(1));
+        *dw = c.norm_over_h * q * (Real(18) * q - Real(12));
+      } else {
+        const Real f = Real(1) - q;
+        *w = k * Real(2) * f * f * f;
+        *dw = -c.norm_over_h * Real(6) * f * f;
+      }
+      return;
+    }
+    const Real f = Real(1) - q;
+    const Real f3 = f * f * f;
+    *w = k * f3 * f * (Real(1) + Real(4) * q);
+    *dw = -c.norm_over_h * Real(20) * q * f3;
+  }
+
   /// grad W(x, h) for x = x_i - x_j with |x| = r, in 1/m^(D+1).
   Vec<D> gradient(const Vec<D>& x, Real r, Real h) const {
     if (r <= Real(0) || r >= h) return Vec<D>::Zero();
@@ -108,6 +150,20 @@ class Kernel {
     if (hi == hj) return derivative(r, hi);
     const auto [a, b] = std::minmax(hi, hj);
     return Real(0.5) * (derivative(r, a) + derivative(r, b));
+  }
+  /// Pair kernel with particle i's constants precomputed (the common case h_i == h_j is then division-free).
+  void pair_value_and_derivative(Real r, const Radius& ci, Real hj, Real* w, Real* dw) const {
+    if (ci.h == hj) return value_and_derivative(r, ci, w, dw);
+    pair_value_and_derivative(r, ci.h, hj, w, dw);
+  }
+  void pair_value_and_derivative(Real r, Real hi, Real hj, Real* w, Real* dw) const {
+    if (hi == hj) return value_and_derivative(r, hi, w, dw);
+    const auto [a, b] = std::minmax(hi, hj);
+    Real wa, dwa, wb, dwb;
+    value_and_derivative(r, a, &wa, &dwa);
+    value_and_derivative(r, b, &wb, &dwb);
+    *w = Real(0.5) * (wa + wb);
+    *dw = Real(0.5) * (dwa + dwb);
   }
   Real pair_laplacian(Real r, Real hi, Real hj) const {
     if (hi == hj) return laplacian(r, hi);

@@ -32,7 +32,9 @@ void CellGrid<D>::build(const VecArray<D>& x, const std::vector<Real>& h, Real m
   }
   if (!finite) throw std::runtime_error("neighbour search: a particle position is not finite (NaN or inf)");
   max_h_ = max_h;
-  cell_size_ = std::max({max_h, min_cell_size, Real(1e-9)});
+  // Cells of half the largest support: a query scans 5^D cells of (h/2)^D,
+  // (2.5 h)^D in all, instead of 3^D cells of h^D, (3 h)^D: 42% fewer candidates in 3D.
+  cell_size_ = std::max({max_h / 2, min_cell_size, Real(1e-9)});
   // A dense grid over a far-flung set would be huge: grow the cells until the
   // grid has at most a few cells per point. Queries stay correct for any edge.
   for (;;) {
@@ -71,13 +73,16 @@ void CellGrid<D>::build(const VecArray<D>& x, const std::vector<Real>& h, Real m
   }
 }
 
-template <int D>
-void NeighborSearch<D>::find(const VecArray<D>& xa, const std::vector<Real>& ha, const CellGrid<D>& grid_b,
-                             bool same_set, NeighborLists* out) {
-  const std::size_t n = xa.size();
+namespace {
+
+// Builds CSR lists in one parallel pass: each thread appends the neighbours of
+// a contiguous range of particles to its own buffer (append(i, buffer)), then
+// the buffers are copied into place. Deterministic for a fixed thread count.
+template <typename Append>
+void build_lists(std::size_t n, std::vector<std::vector<Index>>* buffers, NeighborLists* out, Append&& append) {
   out->offset.assign(n + 1, 0);
   const int max_threads = omp_get_max_threads();
-  if (int(thread_buffers_.size()) < max_threads) thread_buffers_.resize(max_threads);
+  if (int(buffers->size()) < max_threads) buffers->resize(std::size_t(max_threads));
   int used_threads = 1;
 #pragma omp parallel
   {
@@ -87,13 +92,11 @@ void NeighborSearch<D>::find(const VecArray<D>& xa, const std::vector<Real>& ha,
     used_threads = nt;
     const std::size_t begin = n * std::size_t(t) / std::size_t(nt);
     const std::size_t end = n * std::size_t(t + 1) / std::size_t(nt);
-    std::vector<Index>& buf = thread_buffers_[t];
+    std::vector<Index>& buf = (*buffers)[std::size_t(t)];
     buf.clear();
     for (std::size_t i = begin; i < end; ++i) {
       const std::size_t before = buf.size();
-      grid_b.for_each_near(xa[i], ha[i], [&](Index j, const Vec<D>&, Real) {
-        if (!(same_set && j == Index(i))) buf.push_back(j);
-      });
+      append(i, buf);
       out->offset[i + 1] = Index(buf.size() - before);
     }
   }
@@ -104,9 +107,36 @@ void NeighborSearch<D>::find(const VecArray<D>& xa, const std::vector<Real>& ha,
     const int t = omp_get_thread_num();
     const int nt = omp_get_num_threads();
     const std::size_t begin = n * std::size_t(t) / std::size_t(nt);
-    const std::vector<Index>& buf = thread_buffers_[t];
+    const std::vector<Index>& buf = (*buffers)[std::size_t(t)];
     std::copy(buf.begin(), buf.end(), out->index.begin() + out->offset[begin]);
   }
+}
+
+}  // namespace
+
+template <int D>
+void NeighborSearch<D>::find(const VecArray<D>& xa, const std::vector<Real>& ha, const CellGrid<D>& grid_b,
+                             bool same_set, NeighborLists* out, Real margin) {
+  build_lists(xa.size(), &thread_buffers_, out, [&](std::size_t i, std::vector<Index>& buf) {
+    grid_b.for_each_near(
+        xa[i], ha[i], [&](Index j, const Vec<D>&, Real) {
+          if (!(same_set && j == Index(i))) buf.push_back(j);
+        },
+        margin);
+  });
+}
+
+template <int D>
+void NeighborSearch<D>::filter(const NeighborLists& candidates, const VecArray<D>& xa, const std::vector<Real>& ha,
+                               const VecArray<D>& xb, const std::vector<Real>& hb, NeighborLists* out) {
+  build_lists(xa.size(), &thread_buffers_, out, [&](std::size_t i, std::vector<Index>& buf) {
+    const Vec<D> xi = xa[i];
+    const Real hi = ha[i];
+    for (const Index* it = candidates.begin(i); it != candidates.end(i); ++it) {
+      const Real r = std::max(hi, hb[*it]);
+      if ((xi - xb[*it]).squaredNorm() < r * r) buf.push_back(*it);
+    }
+  });
 }
 
 template <int D>

@@ -5,13 +5,14 @@
 // 2023, "Symmetrical forces"): the relation is symmetric, so pair forces built
 // on it are equal and opposite. The paper calls grid search "not applicable" to
 // variable h; it is, with the reach of each query set to max(h_i, max_j h_j):
-// particles are counting-sorted into a uniform grid whose cell edge is the
-// largest support in the set, so a query visits at most 3^D cells, and each
-// row of cells along x is one contiguous run of the sorted copy of positions.
+// particles are counting-sorted into a uniform grid whose cell edge is half
+// the largest support in the set, so a query visits at most 5^D cells, and
+// each row of cells along x is one contiguous run of the sorted positions.
 //
 // Lists are stored as CSR (offsets + indices), built in one parallel pass with
 // per-thread buffers; the order is deterministic for a fixed thread count.
 
+#include <algorithm>
 #include <vector>
 
 #include "sim/types.h"
@@ -35,7 +36,7 @@ struct NeighborLists {
 template <int D>
 class CellGrid {
  public:
-  /// Sorts x into cells of edge max(min_cell_size, max h). Throws
+  /// Sorts x into cells of edge max(min_cell_size, max h / 2). Throws
   /// std::runtime_error if a position is not finite.
   void build(const VecArray<D>& x, const std::vector<Real>& h, Real min_cell_size = 0);
 
@@ -45,9 +46,10 @@ class CellGrid {
   /// sorted()[k] is the particle stored at sorted position k.
   const std::vector<Index>& sorted() const { return sorted_; }
 
-  /// Calls visit(j, x - x_j, |x - x_j|^2) for every point j with |x - x_j| < max(r, h_j).
+  /// Calls visit(j, x - x_j, |x - x_j|^2) for every point j with
+  /// |x - x_j| < max(r, h_j) + margin.
   template <typename Visit>
-  void for_each_near(const Vec<D>& x, Real r, Visit&& visit) const;
+  void for_each_near(const Vec<D>& x, Real r, Visit&& visit, Real margin = 0) const;
 
  private:
   Vec<D> origin_ = Vec<D>::Zero();
@@ -67,8 +69,14 @@ class NeighborSearch {
  public:
   /// Neighbours of each point a in the set of points b: |x_a - x_b| < max(h_a, h_b).
   /// With `same_set`, a point is not its own neighbour.
+  /// With margin > 0 the lists are candidates: |x_a - x_b| < max(h_a, h_b) + margin.
   void find(const VecArray<D>& xa, const std::vector<Real>& ha, const CellGrid<D>& grid_b,
-            bool same_set, NeighborLists* out);
+            bool same_set, NeighborLists* out, Real margin = 0);
+
+  /// Keeps the entries of `candidates` (points a against points b) with
+  /// |x_a - x_b| < max(h_a, h_b), in their order.
+  void filter(const NeighborLists& candidates, const VecArray<D>& xa, const std::vector<Real>& ha,
+              const VecArray<D>& xb, const std::vector<Real>& hb, NeighborLists* out);
 
  private:
   std::vector<std::vector<Index>> thread_buffers_;
@@ -83,9 +91,9 @@ void find_neighbors_brute_force(const VecArray<D>& xa, const std::vector<Real>& 
 
 template <int D>
 template <typename Visit>
-void CellGrid<D>::for_each_near(const Vec<D>& x, Real r, Visit&& visit) const {
+void CellGrid<D>::for_each_near(const Vec<D>& x, Real r, Visit&& visit, Real margin) const {
   if (sorted_.empty()) return;
-  const Real reach = r > max_h_ ? r : max_h_;
+  const Real reach = (r > max_h_ ? r : max_h_) + margin;
   Eigen::Matrix<long, D, 1> lo, hi;
   for (int d = 0; d < D; ++d) {
     const Real a = (x[d] - reach - origin_[d]) / cell_size_;
@@ -94,15 +102,14 @@ void CellGrid<D>::for_each_near(const Vec<D>& x, Real r, Visit&& visit) const {
     lo[d] = a < 0 ? 0 : long(a);
     hi[d] = b >= Real(dims_[d]) ? dims_[d] - 1 : long(b);
   }
-  const Real r2 = r * r;
   auto scan_row = [&](long row_base) {
     const Index kb = cell_start_[row_base + lo[0]];
     const Index ke = cell_start_[row_base + hi[0] + 1];
     for (Index k = kb; k < ke; ++k) {
       const Vec<D> dx = x - xs_[k];
       const Real d2 = dx.squaredNorm();
-      const Real hk = hs_[k];
-      if (d2 < r2 || d2 < hk * hk) visit(sorted_[k], dx, d2);
+      const Real reach_k = std::max(r, hs_[k]) + margin;
+      if (d2 < reach_k * reach_k) visit(sorted_[k], dx, d2);
     }
   };
   if constexpr (D == 2) {

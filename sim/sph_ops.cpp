@@ -9,9 +9,33 @@ namespace vslsph {
 template <int D>
 void update_neighbors(World<D>& w) {
   const auto start = std::chrono::steady_clock::now();
-  w.fluid_grid.build(w.fluid.x, w.fluid.h);
-  w.search.find(w.fluid.x, w.fluid.h, w.fluid_grid, true, &w.fluid_neighbors);
-  w.search.find(w.fluid.x, w.fluid.h, w.boundary_grid, false, &w.boundary_neighbors);
+  const FluidParticles<D>& f = w.fluid;
+  auto& c = w.candidates;
+  const std::ptrdiff_t n = std::ptrdiff_t(f.size());
+  bool valid = c.generation == w.storage_generation && c.x_ref.size() == f.size();
+  if (valid) {
+    Real disp2 = 0, dh = 0;
+#pragma omp parallel for reduction(max : disp2, dh) schedule(static)
+    for (std::ptrdiff_t i = 0; i < n; ++i) {
+      disp2 = std::max(disp2, (f.x[i] - c.x_ref[i]).squaredNorm());
+      dh = std::max(dh, f.h[i] - c.h_ref[i]);
+    }
+    valid = 2 * std::sqrt(disp2) + dh < c.skin;
+  }
+  if (!valid) {
+    Real h_max = 0;
+    for (Real h : f.h) h_max = std::max(h_max, h);
+    c.skin = w.skin_fraction * h_max;
+    w.fluid_grid.build(f.x, f.h);
+    w.search.find(f.x, f.h, w.fluid_grid, true, &c.fluid, c.skin);
+    w.search.find(f.x, f.h, w.boundary_grid, false, &c.boundary, c.skin);
+    c.x_ref = f.x;
+    c.h_ref = f.h;
+    c.generation = w.storage_generation;
+    ++w.neighbor_rebuilds;
+  }
+  w.search.filter(c.fluid, f.x, f.h, f.x, f.h, &w.fluid_neighbors);
+  w.search.filter(c.boundary, f.x, f.h, w.boundary.x, w.boundary.h, &w.boundary_neighbors);
   w.neighbor_search_s += std::chrono::duration<Real>(std::chrono::steady_clock::now() - start).count();
 }
 
@@ -21,18 +45,32 @@ void compute_density(World<D>& w) {
   const BoundaryParticles<D>& b = w.boundary;
   const Kernel<D>& kernel = w.kernel;
   const std::ptrdiff_t n = std::ptrdiff_t(f.size());
+  w.fluid_grad_factor.resize(w.fluid_neighbors.total());
+  w.boundary_grad_factor.resize(w.boundary_neighbors.total());
+  Real* const fluid_factor = w.fluid_grad_factor.data();
+  Real* const boundary_factor = w.boundary_grad_factor.data();
 #pragma omp parallel for schedule(static)
   for (std::ptrdiff_t i = 0; i < n; ++i) {
     const Real hi = f.h[i];
+    const auto ci = kernel.radius(hi);
+    const Vec<D> xi = f.x[i];
     Real rho = f.mass[i] * kernel.self_value(hi);
-    for (const Index* it = w.fluid_neighbors.begin(i); it != w.fluid_neighbors.end(i); ++it) {
-      const Index j = *it;
-      rho += f.mass[j] * kernel.pair_value((f.x[i] - f.x[j]).norm(), hi, f.h[j]);
+    for (Index e = w.fluid_neighbors.offset[i]; e < w.fluid_neighbors.offset[i + 1]; ++e) {
+      const Index j = w.fluid_neighbors.index[e];
+      const Real r = (xi - f.x[j]).norm();
+      Real value, derivative;
+      kernel.pair_value_and_derivative(r, ci, f.h[j], &value, &derivative);
+      rho += f.mass[j] * value;
+      fluid_factor[e] = r > 0 ? derivative / r : Real(0);
     }
     Real boundary = 0;
-    for (const Index* it = w.boundary_neighbors.begin(i); it != w.boundary_neighbors.end(i); ++it) {
-      const Index k = *it;
-      boundary += b.volume[k] * kernel.pair_value((f.x[i] - b.x[k]).norm(), hi, b.h[k]);
+    for (Index e = w.boundary_neighbors.offset[i]; e < w.boundary_neighbors.offset[i + 1]; ++e) {
+      const Index k = w.boundary_neighbors.index[e];
+      const Real r = (xi - b.x[k]).norm();
+      Real value, derivative;
+      kernel.pair_value_and_derivative(r, ci, b.h[k], &value, &derivative);
+      boundary += b.volume[k] * value;
+      boundary_factor[e] = r > 0 ? derivative / r : Real(0);
     }
     f.rho[i] = rho + w.rest_density * boundary;
   }

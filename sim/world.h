@@ -52,7 +52,27 @@ struct World {
   NeighborSearch<D> search;
   NeighborLists fluid_neighbors;     ///< fluid j of fluid i, j != i
   NeighborLists boundary_neighbors;  ///< boundary b of fluid i
+  /// Kernel gradient factors F = (dW_ij/dr) / r, 1/m^(D+2), one per entry of
+  /// fluid_neighbors.index (boundary_neighbors.index): gradW_ij = F (x_i - x_j).
+  /// compute_density fills them for the current positions and h, so that the
+  /// force loops of a step need neither a square root nor a kernel evaluation.
+  std::vector<Real> fluid_grad_factor, boundary_grad_factor;
   Real neighbor_search_s = 0;        ///< wall time spent in update_neighbors, accumulated, s
+
+  /// Verlet candidate lists: pairs closer than max(h_i, h_j) + skin when they
+  /// were built. Each step's exact lists are filtered from them; they are
+  /// rebuilt by a grid search only when a pair could have crossed the skin
+  /// (2 max|x - x_ref| + max(h - h_ref) >= skin) or the storage changed.
+  struct Candidates {
+    NeighborLists fluid, boundary;
+    VecArray<D> x_ref;
+    std::vector<Real> h_ref;
+    Real skin = 0;  ///< m
+    std::uint64_t generation = ~std::uint64_t(0);
+  } candidates;
+  Real skin_fraction = Real(0.15);        ///< skin = skin_fraction * max h at a rebuild
+  std::uint64_t storage_generation = 0;   ///< bumped whenever fluid storage is re-ordered or resized
+  std::uint64_t neighbor_rebuilds = 0;    ///< grid searches so far (the rest were filters)
 
   std::vector<std::unique_ptr<Effect<D>>> effects;
 

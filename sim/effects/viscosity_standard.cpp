@@ -1,6 +1,7 @@
 #include "sim/effects/viscosity_standard.h"
 
 #include <cmath>
+#include <limits>
 
 namespace vslsph {
 
@@ -11,26 +12,27 @@ void ViscosityStandard<D>::add_acceleration(World<D>& w) {
   const Real eps = Real(0.01) * w.spacing() * w.spacing();
   const Real c = Real(2 * (D + 2));
   const std::ptrdiff_t n = std::ptrdiff_t(f.size());
+  const Real* fluid_factor = w.fluid_grad_factor.data();
+  const Real* boundary_factor = w.boundary_grad_factor.data();
 #pragma omp parallel for schedule(static)
   for (std::ptrdiff_t i = 0; i < n; ++i) {
     Vec<D> ai = Vec<D>::Zero();
-    for (const Index* it = w.fluid_neighbors.begin(i); it != w.fluid_neighbors.end(i); ++it) {
-      const Index j = *it;
-      const Vec<D> xij = f.x[i] - f.x[j];
-      const Real r2 = xij.squaredNorm();
-      const Vec<D> grad = w.kernel.pair_gradient(xij, std::sqrt(r2), f.h[i], f.h[j]);
+    const Vec<D> xi = f.x[i], vi = f.v[i];
+    for (Index e = w.fluid_neighbors.offset[i]; e < w.fluid_neighbors.offset[i + 1]; ++e) {
+      const Index j = w.fluid_neighbors.index[e];
+      const Vec<D> xij = xi - f.x[j];
       const Real rho_ij = Real(0.5) * (f.rho[i] + f.rho[j]);
-      ai += (f.mass[j] / rho_ij) * ((f.v[i] - f.v[j]).dot(xij) / (r2 + eps)) * grad;
+      // gradW_ij = factor * x_ij, so the pair term is a multiple of x_ij.
+      ai += ((f.mass[j] / rho_ij) * ((vi - f.v[j]).dot(xij) / (xij.squaredNorm() + eps)) * fluid_factor[e]) * xij;
     }
     ai *= c * nu_;
     if (nu_boundary_ > 0) {
       Vec<D> ab = Vec<D>::Zero();
-      for (const Index* it = w.boundary_neighbors.begin(i); it != w.boundary_neighbors.end(i); ++it) {
-        const Index k = *it;
-        const Vec<D> xik = f.x[i] - b.x[k];
-        const Real r2 = xik.squaredNorm();
-        const Vec<D> grad = w.kernel.pair_gradient(xik, std::sqrt(r2), f.h[i], b.h[k]);
-        ab += (w.rest_density * b.volume[k] / f.rho[i]) * (f.v[i].dot(xik) / (r2 + eps)) * grad;
+      for (Index e = w.boundary_neighbors.offset[i]; e < w.boundary_neighbors.offset[i + 1]; ++e) {
+        const Index k = w.boundary_neighbors.index[e];
+        const Vec<D> xik = xi - b.x[k];
+        ab += ((w.rest_density * b.volume[k] / f.rho[i]) * (vi.dot(xik) / (xik.squaredNorm() + eps)) *
+               boundary_factor[e]) * xik;
       }
       ai += c * nu_boundary_ * ab;
     }

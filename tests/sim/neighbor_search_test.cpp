@@ -5,6 +5,7 @@
 #include <random>
 
 #include "sim/neighbor_search.h"
+#include "sim/sph_ops.h"
 
 namespace vslsph {
 namespace {
@@ -83,6 +84,44 @@ TEST(NeighborSearch, RejectsNonFinitePositions) {
   std::vector<Real> h(3, 0.1);
   CellGrid<2> grid;
   EXPECT_THROW(grid.build(x, h), std::runtime_error);
+}
+
+}  // namespace
+}  // namespace vslsph
+
+namespace vslsph {
+namespace {
+
+// update_neighbors keeps Verlet candidate lists and filters them each step:
+// after random motions and changes of h the lists must still equal brute force.
+TEST(NeighborSearch, CandidateListsStayExactUnderMotion) {
+  World<3> w;
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> pos(0.0, 0.5), unit(-1.0, 1.0);
+  const std::size_t n = 1500;
+  w.fluid.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    for (int d = 0; d < 3; ++d) w.fluid.x[i][d] = pos(rng);
+    w.fluid.h[i] = 0.05 * (1 + 0.2 * unit(rng));
+  }
+  for (int k = 0; k < 200; ++k) w.boundary.x.push_back(Vec<3>(pos(rng), pos(rng), 0.0));
+  w.boundary.h.assign(w.boundary.x.size(), 0.05);
+  w.boundary_grid.build(w.boundary.x, w.boundary.h);
+  NeighborLists slow;
+  for (int step = 0; step < 40; ++step) {
+    update_neighbors(w);
+    find_neighbors_brute_force<3>(w.fluid.x, w.fluid.h, w.fluid.x, w.fluid.h, true, &slow);
+    expect_same_sets(w.fluid_neighbors, slow);
+    find_neighbors_brute_force<3>(w.fluid.x, w.fluid.h, w.boundary.x, w.boundary.h, false, &slow);
+    ASSERT_EQ(w.boundary_neighbors.total(), slow.total()) << "step " << step;
+    // Move every particle by up to 0.4 mm and let h drift, as a solver step would.
+    for (std::size_t i = 0; i < n; ++i) {
+      w.fluid.x[i] += 4e-4 * Vec<3>(unit(rng), unit(rng), unit(rng));
+      w.fluid.h[i] *= 1 + 0.002 * unit(rng);
+    }
+  }
+  EXPECT_GT(w.neighbor_rebuilds, 1u) << "the skin should have been crossed at least once";
+  EXPECT_LT(w.neighbor_rebuilds, 40u) << "most steps should only filter";
 }
 
 }  // namespace

@@ -58,21 +58,22 @@ void add_pressure_acceleration(World<D>& w) {
   std::vector<Real> dp(f.size());
 #pragma omp parallel for schedule(static)
   for (std::ptrdiff_t i = 0; i < n; ++i) dp[i] = f.p[i] / (f.rho[i] * f.rho[i]);
+  // Kernel gradients come from the factors compute_density cached for this step.
+  const Real* fluid_factor = w.fluid_grad_factor.data();
+  const Real* boundary_factor = w.boundary_grad_factor.data();
 #pragma omp parallel for schedule(static)
   for (std::ptrdiff_t i = 0; i < n; ++i) {
     Vec<D> ai = Vec<D>::Zero();
-    const Real hi = f.h[i];
-    for (const Index* it = w.fluid_neighbors.begin(i); it != w.fluid_neighbors.end(i); ++it) {
-      const Index j = *it;
-      const Vec<D> xij = f.x[i] - f.x[j];
-      ai -= f.mass[j] * (dp[i] + dp[j]) * w.kernel.pair_gradient(xij, xij.norm(), hi, f.h[j]);
+    const Vec<D> xi = f.x[i];
+    for (Index e = w.fluid_neighbors.offset[i]; e < w.fluid_neighbors.offset[i + 1]; ++e) {
+      const Index j = w.fluid_neighbors.index[e];
+      ai -= (f.mass[j] * (dp[i] + dp[j]) * fluid_factor[e]) * (xi - f.x[j]);
     }
     if (dp[i] != 0) {
       Vec<D> grad_sum = Vec<D>::Zero();
-      for (const Index* it = w.boundary_neighbors.begin(i); it != w.boundary_neighbors.end(i); ++it) {
-        const Index k = *it;
-        const Vec<D> xik = f.x[i] - b.x[k];
-        grad_sum += b.volume[k] * w.kernel.pair_gradient(xik, xik.norm(), hi, b.h[k]);
+      for (Index e = w.boundary_neighbors.offset[i]; e < w.boundary_neighbors.offset[i + 1]; ++e) {
+        const Index k = w.boundary_neighbors.index[e];
+        grad_sum += (b.volume[k] * boundary_factor[e]) * (xi - b.x[k]);
       }
       ai -= (w.rest_density * dp[i]) * grad_sum;
     }

@@ -41,6 +41,7 @@ struct EquationOfState {
 Real default_speed_of_sound(const Scene& scene);
 
 /// Adds the symmetric pressure acceleration of pressures world.fluid.p to world.fluid.a.
+/// Uses the gradient factors of the last compute_density: positions must not have moved since.
 template <int D>
 void add_pressure_acceleration(World<D>& world);
 
