@@ -22,7 +22,7 @@ struct StepReport {
 /// iterate until the mean compression error mean_i max(rho*_i/rho0 - 1, 0) of
 /// the predicted densities is at most max_error, and at least min_iterations,
 /// at most max_iterations times. Scene keys (in the "solver" object):
-///   <prefix>max_error_percent  default `percent` (SPlisHSPlasH's maxError: 0.01 %)
+///   <prefix>max_error_percent  default `percent` (0.1 % for density: docs/solvers.md)
 ///   <prefix>min_iterations     default `min_iterations`
 ///   <prefix>max_iterations     default 100
 struct IterationControl {

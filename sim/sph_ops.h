@@ -45,15 +45,30 @@ void integrate_symplectic_euler(World<D>& world, Real dt);
 /// Akinci boundary term is rho0 * coefficient_i * this sum (single term, no
 /// pressure mirroring: see sim/solvers/wcsph/wcsph.h).
 template <int D>
-Vec<D> boundary_volume_gradient(const World<D>& world, std::size_t i, const Vec<D>& x) {
+Vec<D> boundary_volume_gradient(const World<D>& world, std::size_t i) {
   Vec<D> sum = Vec<D>::Zero();
-  const Real hi = world.fluid.h[i];
-  for (const Index* it = world.boundary_neighbors.begin(i); it != world.boundary_neighbors.end(i); ++it) {
-    const Index k = *it;
-    const Vec<D> xik = x - world.boundary.x[k];
-    sum += world.boundary.volume[k] * world.kernel.pair_gradient(xik, xik.norm(), hi, world.boundary.h[k]);
+  const Vec<D> xi = world.fluid.x[i];
+  const NeighborLists& nb = world.boundary_neighbors;
+  for (Index e = nb.offset[i]; e < nb.offset[i + 1]; ++e) {
+    const Index k = nb.index[e];
+    sum += (world.boundary.volume[k] * world.boundary_grad_factor[e]) * (xi - world.boundary.x[k]);
   }
   return sum;
+}
+
+/// gradW_ij of the fluid pair at entry `it` of world.fluid_neighbors (a
+/// pointer into its index array, j = *it) for fluid particle i, and likewise
+/// gradW_ib of a boundary pair: the factor cached by compute_density times
+/// x_i - x_j. Valid while positions and h are those of that compute_density.
+template <int D>
+Vec<D> fluid_pair_gradient(const World<D>& world, std::size_t i, const Index* it) {
+  const std::size_t e = std::size_t(it - world.fluid_neighbors.index.data());
+  return world.fluid_grad_factor[e] * (world.fluid.x[i] - world.fluid.x[*it]);
+}
+template <int D>
+Vec<D> boundary_pair_gradient(const World<D>& world, std::size_t i, const Index* it) {
+  const std::size_t e = std::size_t(it - world.boundary_neighbors.index.data());
+  return world.boundary_grad_factor[e] * (world.fluid.x[i] - world.boundary.x[*it]);
 }
 
 /// Gradient sums over a full lattice neighbourhood of spacing `spacing`

@@ -18,10 +18,10 @@ Real mean_of(const std::vector<Real>& v) {
 
 template <int D>
 Dfsph<D>::Dfsph(JsonObject& params, const Scene&)
-    : density_(IterationControl::read(params, "", 0.01, 2)),
+    : density_(IterationControl::read(params, "", 0.1, 2)),
       divergence_(IterationControl::read(params, "divergence_", 0.1, 1)) {
   divergence_solver_ = params.boolean("divergence_solver", true);
-  warm_start_ = params.boolean("warm_start", true);
+  warm_start_ = params.boolean("warm_start", false);
 }
 
 // source_[i]: divergence solve: max(Drho_i, 0) dt / rho0 (dimensionless), zero for sparse particles;
@@ -42,13 +42,10 @@ void Dfsph<D>::compute_source(World<D>& w, Real dt, bool divergence) {
     Real drho = 0;
     for (const Index* jt = w.fluid_neighbors.begin(i); jt != w.fluid_neighbors.end(i); ++jt) {
       const Index j = *jt;
-      const Vec<D> xij = f.x[i] - f.x[j];
-      drho += f.mass[j] * (v_[i] - v_[j]).dot(w.kernel.pair_gradient(xij, xij.norm(), f.h[i], f.h[j]));
+      drho += f.mass[j] * (v_[i] - v_[j]).dot(fluid_pair_gradient(w, std::size_t(i), jt));
     }
     for (const Index* kt = w.boundary_neighbors.begin(i); kt != w.boundary_neighbors.end(i); ++kt) {
-      const Index k = *kt;
-      const Vec<D> xik = f.x[i] - b.x[k];
-      drho += rho0 * b.volume[k] * v_[i].dot(w.kernel.pair_gradient(xik, xik.norm(), f.h[i], b.h[k]));
+      drho += rho0 * b.volume[*kt] * v_[i].dot(boundary_pair_gradient(w, std::size_t(i), kt));
     }
     if (divergence) source_[i] = std::max(drho, Real(0)) * dt / rho0;
     else source_[i] = std::max(f.rho[i] + dt * drho - rho0, Real(0)) / rho0;
@@ -75,20 +72,23 @@ int Dfsph<D>::solve(World<D>& w, Real dt, bool divergence, std::vector<Real>* wa
         const Index j = *jt;
         const Real kij = k[i] + k[j];
         if (kij == 0) continue;
-        const Vec<D> xij = f.x[i] - f.x[j];
-        dv -= (f.mass[j] * kij) * w.kernel.pair_gradient(xij, xij.norm(), f.h[i], f.h[j]);
+        dv -= (f.mass[j] * kij) * fluid_pair_gradient(w, std::size_t(i), jt);
       }
-      if (k[i] != 0) dv -= (rho0 * k[i]) * boundary_volume_gradient(w, std::size_t(i), f.x[i]);
+      if (k[i] != 0) dv -= (rho0 * k[i]) * boundary_volume_gradient(w, std::size_t(i));
       v_[i] += dt * dv;
     }
   };
   std::vector<Real> total(n, Real(0));  // kappa / rho, summed over the warm start and the iterations
+  compute_source(w, dt, divergence);
+  // Warm start only where there is something to correct (as SPlisHSPlasH): a
+  // last-step kappa re-applied to a particle that is no longer compressed
+  // would push it apart again every step, since the clamped solver never pulls back.
   if (warm_start_ && warm->size() == n) {
 #pragma omp parallel for schedule(static)
-    for (std::ptrdiff_t i = 0; i < sn; ++i) total[i] = (*warm)[i] * warm_scale / f.rho[i];
+    for (std::ptrdiff_t i = 0; i < sn; ++i) total[i] = source_[i] > 0 ? (*warm)[i] * warm_scale / f.rho[i] : Real(0);
     correct(total);
+    compute_source(w, dt, divergence);
   }
-  compute_source(w, dt, divergence);
   Real error = mean_of(source_);
   int it = 0;
   while (it < control.max_iterations && (it < control.min_iterations || error > control.max_error)) {
@@ -135,13 +135,11 @@ StepReport Dfsph<D>::step(World<D>& w, Real dt_limit_s) {
     Vec<D> sum = Vec<D>::Zero();
     Real sum_sq = 0;
     for (const Index* jt = w.fluid_neighbors.begin(i); jt != w.fluid_neighbors.end(i); ++jt) {
-      const Index j = *jt;
-      const Vec<D> xij = f.x[i] - f.x[j];
-      const Vec<D> g = f.mass[j] * w.kernel.pair_gradient(xij, xij.norm(), f.h[i], f.h[j]);
+      const Vec<D> g = f.mass[*jt] * fluid_pair_gradient(w, std::size_t(i), jt);
       sum += g;
       sum_sq += g.squaredNorm();
     }
-    sum += rho0 * boundary_volume_gradient(w, std::size_t(i), f.x[i]);
+    sum += rho0 * boundary_volume_gradient(w, std::size_t(i));
     const Real denom = sum.squaredNorm() + sum_sq;
     alpha_[i] = denom > floor ? f.rho[i] / denom : Real(0);
     neighbor_count_[i] = w.fluid_neighbors.count(std::size_t(i)) + w.boundary_neighbors.count(std::size_t(i));

@@ -16,17 +16,18 @@
 //   x += dt v* (the corrections are passed to the shared symplectic Euler as an acceleration).
 // Safeguards taken from SPlisHSPlasH: Drho_i and rho*_i - rho0 are clamped at zero (the solvers only
 // push apart; the free surface has no deficit error), and a particle with fewer than 20 (3D) / 7 (2D)
-// neighbours takes no part in the divergence solve. Both solvers are warm-started with the sum of the
-// last step's kappas (Bender & Koschier 2017, Sec. 4.4), stored dt-free (kappa dt^2, kappa^v dt) and
-// kept with the particles (re-sorting, removal, checkpoints).
+// neighbours takes no part in the divergence solve. With warm_start, both solvers start from the sum of
+// the last step's kappas (Bender & Koschier 2017, Sec. 4.4), stored dt-free (kappa dt^2, kappa^v dt) and
+// kept with the particles (re-sorting, removal, checkpoints). Off by default: in a resting 2D tank it
+// pumped energy in (kinetic energy 0.3-2.2 J/m over 3 s, against 0.001 J/m without; docs/solvers.md).
 //
 // Scene parameters ("solver": {"method": "dfsph", ...}):
-//   max_error_percent               density target, % of rho0, default 0.01 (SPlisHSPlasH's maxError)
+//   max_error_percent               density target, % of rho0, default 0.1 (docs/solvers.md)
 //   min_iterations / max_iterations default 2 / 100
 //   divergence_solver               default true
 //   divergence_max_error_percent    mean Drho dt / rho0 target, %, default 0.1 (SPlisHSPlasH's maxErrorV)
 //   divergence_min_iterations / divergence_max_iterations   default 1 / 100
-//   warm_start                      default true
+//   warm_start                      default false
 
 #include <vector>
 
@@ -59,7 +60,7 @@ class Dfsph final : public Solver<D> {
   void compute_source(World<D>& w, Real dt, bool divergence);
 
   IterationControl density_, divergence_;
-  bool divergence_solver_ = true, warm_start_ = true;
+  bool divergence_solver_ = true, warm_start_ = false;
   Real last_density_error_ = 0;
   int last_density_iterations_ = 0, last_divergence_iterations_ = 0;
   // Persistent, per particle in storage order: warm starts kappa dt^2 (m^2)

@@ -18,10 +18,12 @@
 //   and symplectic Euler. The pressure persists in world.fluid.p (checkpointed).
 //
 // Scene parameters ("solver": {"method": "iisph", ...}):
-//   max_error_percent  mean compression error target, % of rho0, default 0.01
+//   max_error_percent  mean compression error target, % of rho0, default 0.1 (Ihmsen et al. 2014)
 //   min_iterations     default 2 (the paper stops after at least 2)
 //   max_iterations     default 100
-//   omega              relaxation factor, default 0.5 (the paper's)
+//   omega              relaxation factor, default 0.3; the paper's 0.5 diverged at the wall impact of
+//                      the tiny 2D dam break with our single-layer Akinci walls (docs/solvers.md)
+//   warm_start         p^0 as a fraction of the last step's pressure, default 0.5 (Sec. 3.3)
 
 #include <vector>
 
@@ -42,7 +44,8 @@ class Iisph final : public Solver<D> {
 
  private:
   IterationControl control_;
-  Real omega_ = Real(0.5);
+  Real omega_ = Real(0.3);
+  Real warm_start_ = Real(0.5);  ///< p^0 = warm_start_ * p of the last step
   Real last_error_ = 0;
   // Scratch, rebuilt every step (the warm start lives in world.fluid.p).
   VecArray<D> v_adv_, d_ii_, s_;

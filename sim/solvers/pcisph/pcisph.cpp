@@ -7,7 +7,7 @@
 namespace vslsph {
 
 template <int D>
-Pcisph<D>::Pcisph(JsonObject& params, const Scene&) : control_(IterationControl::read(params, "", 0.01, 3)) {}
+Pcisph<D>::Pcisph(JsonObject& params, const Scene&) : control_(IterationControl::read(params, "", 0.1, 3)) {}
 
 template <int D>
 StepReport Pcisph<D>::step(World<D>& w, Real dt_limit_s) {
@@ -62,13 +62,11 @@ StepReport Pcisph<D>::step(World<D>& w, Real dt_limit_s) {
 #pragma omp parallel for schedule(static)
     for (std::ptrdiff_t i = 0; i < sn; ++i) {
       Vec<D> ai = Vec<D>::Zero();
-      const Real hi = f.h[i];
       for (const Index* jt = w.fluid_neighbors.begin(i); jt != w.fluid_neighbors.end(i); ++jt) {
         const Index j = *jt;
-        const Vec<D> xij = f.x[i] - f.x[j];
-        ai -= (f.mass[j] * (f.p[i] + f.p[j]) * inv_rho0_sq) * w.kernel.pair_gradient(xij, xij.norm(), hi, f.h[j]);
+        ai -= (f.mass[j] * (f.p[i] + f.p[j]) * inv_rho0_sq) * fluid_pair_gradient(w, std::size_t(i), jt);
       }
-      if (f.p[i] != 0) ai -= (rho0 * f.p[i] * inv_rho0_sq) * boundary_volume_gradient(w, std::size_t(i), f.x[i]);
+      if (f.p[i] != 0) ai -= (rho0 * f.p[i] * inv_rho0_sq) * boundary_volume_gradient(w, std::size_t(i));
       a_pressure_[i] = ai;
     }
     ++it;

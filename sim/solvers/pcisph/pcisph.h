@@ -18,7 +18,7 @@
 // down again; the pressure itself is clamped at zero (no tensile forces).
 //
 // Scene parameters ("solver": {"method": "pcisph", ...}):
-//   max_error_percent  mean compression error target, % of rho0, default 0.01
+//   max_error_percent  mean compression error target, % of rho0, default 0.1 (docs/solvers.md)
 //   min_iterations     default 3 (the paper's minimum)
 //   max_iterations     default 100
 

@@ -22,12 +22,16 @@
 // before the neighbour search and the new density).
 //
 // Safeguards (all readings; docs/solvers.md):
-//   1. h is clamped to [h_min_factor h0_i, h_max_factor h0_i]. Below about
-//      1.7 particle spacings the particle's own kernel term m W(0, h) grows as
-//      h shrinks and raises the density further, a positive feedback; above the
-//      upper bound the neighbour grid (cell = largest h) and the lists grow as
-//      (h/h0)^D. Defaults 0.85 (= 1.7 spacings at the default support of 4 r)
-//      and 1.5 (the reference reading's own limit 1 + 1/D in 2D).
+//   1. h is clamped to [h_min_factor h0_i, h_max_factor h0_i]. Defaults 1.0 and 1.5.
+//      Lower bound 1.0, i.e. h never falls below its initial value: measured, every
+//      run in which h may fall below h0 (factors 0.85 .. 0.99 tried, 2D tank and dam
+//      break) gains energy and blows up within about a second, while h >= h0 ran
+//      stable; h then grows only where the density is below rest (free surface,
+//      splashes: the paper's Fig. 1-2), where the clamped pressure is zero. Below
+//      about 1.7 particle spacings the particle's own kernel term m W(0, h) also
+//      raises its density as h falls, a positive feedback. Upper bound 1.5: the
+//      reference reading's own limit 1 + 1/D in 2D; the neighbour grid (cell = the
+//      largest h) and the lists grow as (h/h0)^D.
 //   2. A factor <= 0 (rho' >= (1 + D) rho_ref) or a non-finite density would
 //      make h zero, negative or NaN: the clamp maps it to the lower bound.
 // Boundary particles keep their fixed h.
@@ -55,7 +59,7 @@ struct HUpdateInput {
 
 /// Bounds as multiples of each particle's initial support h0.
 struct HBounds {
-  Real min_factor = Real(0.85);
+  Real min_factor = Real(1.0);
   Real max_factor = Real(1.5);
 };
 

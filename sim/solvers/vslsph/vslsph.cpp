@@ -29,23 +29,31 @@ template <int D>
 void add_eq17_pressure_acceleration(World<D>& w) {
   FluidParticles<D>& f = w.fluid;
   const std::ptrdiff_t n = std::ptrdiff_t(f.size());
-  std::vector<Real> volume(f.size()), pv(f.size());
+  std::vector<Real> volume(f.size());
+  const Real* fluid_factor = w.fluid_grad_factor.data();
+  const Real* boundary_factor = w.boundary_grad_factor.data();
 #pragma omp parallel for schedule(static)
   for (std::ptrdiff_t i = 0; i < n; ++i) volume[i] = f.mass[i] / f.rho[i];
 #pragma omp parallel for schedule(static)
   for (std::ptrdiff_t i = 0; i < n; ++i) {
     // Pair force f_ij = -V_i V_j (P_i + P_j) gradW_ij: every factor is
     // symmetric in (i, j) and the averaged gradient is antisymmetric bit for bit.
+    // gradW_ij = F_ij x_ij with the factors F cached by compute_density (symmetric bit for bit).
     Vec<D> force = Vec<D>::Zero();
-    const Real hi = f.h[i];
-    for (const Index* it = w.fluid_neighbors.begin(i); it != w.fluid_neighbors.end(i); ++it) {
-      const Index j = *it;
-      const Vec<D> xij = f.x[i] - f.x[j];
-      force -= ((volume[i] * volume[j]) * (f.p[i] + f.p[j])) * w.kernel.pair_gradient(xij, xij.norm(), hi, f.h[j]);
+    const Vec<D> xi = f.x[i];
+    for (Index e = w.fluid_neighbors.offset[i]; e < w.fluid_neighbors.offset[i + 1]; ++e) {
+      const Index j = w.fluid_neighbors.index[e];
+      force -= ((volume[i] * volume[j]) * (f.p[i] + f.p[j]) * fluid_factor[e]) * (xi - f.x[j]);
     }
     Vec<D> ai = force / f.mass[i];
-    if (f.p[i] != 0)
-      ai -= (w.rest_density * f.p[i] / (f.rho[i] * f.rho[i])) * boundary_volume_gradient(w, std::size_t(i), f.x[i]);
+    if (f.p[i] != 0) {
+      Vec<D> grad_sum = Vec<D>::Zero();
+      for (Index e = w.boundary_neighbors.offset[i]; e < w.boundary_neighbors.offset[i + 1]; ++e) {
+        const Index k = w.boundary_neighbors.index[e];
+        grad_sum += (w.boundary.volume[k] * boundary_factor[e]) * (xi - w.boundary.x[k]);
+      }
+      ai -= (w.rest_density * f.p[i] / (f.rho[i] * f.rho[i])) * grad_sum;
+    }
     f.a[i] += ai;
   }
 }
@@ -54,6 +62,7 @@ template <int D>
 Vslsph<D>::Vslsph(JsonObject& params, const Scene& scene) : eos_(EquationOfState::read(params, scene, "linear")) {
   const std::string rule = params.choice("h_update", "reference", {"reference", "recurrence", "incremental"});
   parse_h_update_rule(rule, &rule_);
+  predicted_density_ = params.choice("h_density", "predicted", {"predicted", "last"}) == "predicted";
   bounds_.min_factor = params.positive("h_min_factor", bounds_.min_factor);
   if (bounds_.min_factor > 1) params.fail("h_min_factor", "expected a number in (0, 1] (a multiple of the initial h)");
   bounds_.max_factor = params.positive("h_max_factor", bounds_.max_factor);
@@ -66,14 +75,16 @@ void Vslsph<D>::update_smoothing_lengths(World<D>& w) {
   const std::size_t n = f.size();
   if (rho_prev_.size() != n) rho_prev_ = f.rho;  // first step: no earlier density, factor 1
   if (clamp_run_.size() != n) clamp_run_.assign(n, 0);
+  const bool use_prediction = predicted_density_ && rho_h_.size() == n;
   long lower = 0, upper = 0, longest = stats_.longest_run;
   const std::ptrdiff_t sn = std::ptrdiff_t(n);
 #pragma omp parallel for schedule(static) reduction(+ : lower, upper) reduction(max : longest)
   for (std::ptrdiff_t i = 0; i < sn; ++i) {
-    const HUpdateInput in{f.h[i], f.h0[i], f.rho[i], rho_prev_[i]};
+    const Real rho = use_prediction ? rho_h_[i] : f.rho[i];
+    const HUpdateInput in{f.h[i], f.h0[i], rho, rho_prev_[i]};
     const HUpdateResult r = update_smoothing_length(rule_, in, w.rest_density, D, bounds_);
     f.h[i] = r.h;
-    rho_prev_[i] = f.rho[i];
+    rho_prev_[i] = rho;
     if (r.clamped != 0) {
       (r.clamped < 0 ? lower : upper) += 1;
       longest = std::max(longest, ++clamp_run_[i]);
@@ -85,6 +96,33 @@ void Vslsph<D>::update_smoothing_lengths(World<D>& w) {
   stats_.at_lower += lower;
   stats_.at_upper += upper;
   stats_.longest_run = longest;
+}
+
+template <int D>
+void Vslsph<D>::predict_density(World<D>& w, Real dt) {
+  const FluidParticles<D>& f = w.fluid;
+  const std::ptrdiff_t n = std::ptrdiff_t(f.size());
+  rho_h_.resize(f.size());
+  // Positions have not moved since compute_density: its gradient factors hold.
+  const Real* fluid_factor = w.fluid_grad_factor.data();
+  const Real* boundary_factor = w.boundary_grad_factor.data();
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t i = 0; i < n; ++i) {
+    const Vec<D> vi = f.v[i] + dt * f.a[i];
+    const Vec<D> xi = f.x[i];
+    Real div = 0;
+    for (Index e = w.fluid_neighbors.offset[i]; e < w.fluid_neighbors.offset[i + 1]; ++e) {
+      const Index j = w.fluid_neighbors.index[e];
+      div += f.mass[j] * fluid_factor[e] * (vi - (f.v[j] + dt * f.a[j])).dot(xi - f.x[j]);
+    }
+    Real boundary = 0;
+    for (Index e = w.boundary_neighbors.offset[i]; e < w.boundary_neighbors.offset[i + 1]; ++e) {
+      const Index k = w.boundary_neighbors.index[e];
+      boundary += w.boundary.volume[k] * boundary_factor[e] * vi.dot(xi - w.boundary.x[k]);
+    }
+    div += w.rest_density * boundary;
+    rho_h_[i] = f.rho[i] + dt * div;
+  }
 }
 
 template <int D>
@@ -100,42 +138,56 @@ StepReport Vslsph<D>::step(World<D>& w, Real dt_limit_s) {
   add_eq17_pressure_acceleration(w);
   StepReport report;
   report.dt_s = cfl_time_step(w, eos_.speed_of_sound, dt_limit_s);
+  if (predicted_density_) predict_density(w, report.dt_s);
   integrate_symplectic_euler(w, report.dt_s);
   return report;
 }
 
 template <int D>
 void Vslsph<D>::on_permute(const std::vector<Index>& order) {
+  if (rho_h_.size() == order.size()) permute_array(rho_h_, order);
   if (rho_prev_.size() == order.size()) permute_array(rho_prev_, order);
   if (clamp_run_.size() == order.size()) permute_array(clamp_run_, order);
 }
 
 template <int D>
 void Vslsph<D>::on_compact(const std::vector<char>& keep) {
+  if (rho_h_.size() == keep.size()) compact_array(rho_h_, keep);
   if (rho_prev_.size() == keep.size()) compact_array(rho_prev_, keep);
   if (clamp_run_.size() == keep.size()) compact_array(clamp_run_, keep);
 }
 
+namespace {
+template <typename T>
+void write_vector(std::ostream& out, const std::vector<T>& v) {
+  const std::uint64_t n = v.size();
+  out.write(reinterpret_cast<const char*>(&n), sizeof n);
+  out.write(reinterpret_cast<const char*>(v.data()), std::streamsize(n * sizeof(T)));
+}
+template <typename T>
+void read_vector(std::istream& in, std::vector<T>* v) {
+  std::uint64_t n = 0;
+  in.read(reinterpret_cast<char*>(&n), sizeof n);
+  if (!in || n > (std::uint64_t(1) << 34)) throw std::runtime_error("vslsph checkpoint state is corrupt");
+  v->resize(n);
+  in.read(reinterpret_cast<char*>(v->data()), std::streamsize(n * sizeof(T)));
+  if (!in) throw std::runtime_error("vslsph checkpoint state is truncated");
+}
+}  // namespace
+
 template <int D>
 void Vslsph<D>::save_state(std::ostream& out) const {
-  const std::uint64_t n = rho_prev_.size();
-  out.write(reinterpret_cast<const char*>(&n), sizeof n);
-  out.write(reinterpret_cast<const char*>(rho_prev_.data()), std::streamsize(n * sizeof(Real)));
-  std::vector<long> run = clamp_run_;
-  run.resize(n, 0);
-  out.write(reinterpret_cast<const char*>(run.data()), std::streamsize(n * sizeof(long)));
+  write_vector(out, rho_h_);
+  write_vector(out, rho_prev_);
+  write_vector(out, clamp_run_);
   out.write(reinterpret_cast<const char*>(&stats_), sizeof stats_);
 }
 
 template <int D>
 void Vslsph<D>::load_state(std::istream& in) {
-  std::uint64_t n = 0;
-  in.read(reinterpret_cast<char*>(&n), sizeof n);
-  if (!in || n > (std::uint64_t(1) << 34)) throw std::runtime_error("vslsph checkpoint state is corrupt");
-  rho_prev_.resize(n);
-  clamp_run_.resize(n);
-  in.read(reinterpret_cast<char*>(rho_prev_.data()), std::streamsize(n * sizeof(Real)));
-  in.read(reinterpret_cast<char*>(clamp_run_.data()), std::streamsize(n * sizeof(long)));
+  read_vector(in, &rho_h_);
+  read_vector(in, &rho_prev_);
+  read_vector(in, &clamp_run_);
   in.read(reinterpret_cast<char*>(&stats_), sizeof stats_);
   if (!in) throw std::runtime_error("vslsph checkpoint state is truncated");
 }

@@ -24,7 +24,17 @@
 //   eos, speed_of_sound | stiffness, exponent, clamp_negative_pressure
 //                   as WCSPH (sim/solvers/wcsph/wcsph.h), but eos defaults to "linear" (the paper's)
 //   h_update        "reference" (default) | "recurrence" | "incremental": the reading of Eq. 16
-//   h_min_factor    lower bound of h / h0, default 0.85 (in (0, 1])
+//   h_density       "predicted" (default) | "last": the density rho' Eq. 16 reads.
+//                   "last" is Algorithm 2 verbatim: the density the previous step computed, at the
+//                   previous positions. "predicted" is that density advanced to the new positions by
+//                   the continuity equation, rho_i + dt sum_j m_j (v_i - v_j) . gradW_ij (+ walls),
+//                   with the step's new velocities: the same positions the next density sees.
+//                   Why: with "last" the h that the next pressure sees lags the compression by one
+//                   step; since a particle's density rises as its own h falls (self term, about
+//                   0.44 d(ln h) at 4 r), part of the pressure then lags the motion, which pumps
+//                   energy into every acoustic oscillation: measured, a resting 2D tank blows up
+//                   within 0.2 s whenever h may fall below h0 (docs/solvers.md).
+//   h_min_factor    lower bound of h / h0, default 1.0 (in (0, 1]; see h_update.h for why)
 //   h_max_factor    upper bound of h / h0, default 1.5 (>= 1)
 
 #include <vector>
@@ -49,7 +59,8 @@ struct HClampStats {
 };
 
 /// Adds the Eq. 17 pressure acceleration of world.fluid.p (and the Akinci wall
-/// term) to world.fluid.a. Exposed for the momentum-conservation test.
+/// term) to world.fluid.a. Uses the gradient factors of the last compute_density:
+/// positions and h must not have changed since. Exposed for the momentum test.
 template <int D>
 void add_eq17_pressure_acceleration(World<D>& world);
 
@@ -58,8 +69,8 @@ class Vslsph final : public Solver<D> {
  public:
   Vslsph(JsonObject& params, const Scene& scene);
   /// For tests: a solver with explicit settings.
-  Vslsph(const EquationOfState& eos, HUpdateRule rule, const HBounds& bounds)
-      : eos_(eos), rule_(rule), bounds_(bounds) {}
+  Vslsph(const EquationOfState& eos, HUpdateRule rule, const HBounds& bounds, bool predicted_density = true)
+      : eos_(eos), rule_(rule), bounds_(bounds), predicted_density_(predicted_density) {}
 
   const char* name() const override { return "vslsph"; }
   StepReport step(World<D>& world, Real dt_limit_s) override;
@@ -80,8 +91,14 @@ class Vslsph final : public Solver<D> {
   EquationOfState eos_;
   HUpdateRule rule_ = HUpdateRule::kReference;
   HBounds bounds_;
-  // Per particle, in storage order: density one step before the last
-  // (kIncremental) and the current run of consecutive clamped steps.
+  bool predicted_density_ = true;
+  /// rho_h_ = rho_i + dt Drho_i/Dt with the new velocities (h_density "predicted").
+  void predict_density(World<D>& world, Real dt);
+
+  // Per particle, in storage order: the density Eq. 16 will read (h_density
+  // "predicted"), the density one step before the last (kIncremental) and the
+  // current run of consecutive clamped steps.
+  std::vector<Real> rho_h_;
   std::vector<Real> rho_prev_;
   std::vector<long> clamp_run_;
   HClampStats stats_;

@@ -1,0 +1,124 @@
+// The analogue of Li et al. 2023, Table 1: every pressure solver on one scene
+// (default: the 3D dam break, 131328 particles) for a fixed simulated time,
+// recording per method the mean dt, wall time per step, neighbour-search time
+// per step, pressure-solver iterations per step and the compression error
+// mean_i max(rho_i/rho0 - 1, 0) averaged over the steps (and its largest value).
+//
+//   solvers_bench [--scene FILE] [--time SECONDS] [--methods a,b,...] [Google Benchmark flags]
+//
+// Defaults: scenes/dam_break_3d.json, 0.1 s, wcsph,pcisph,iisph,dfsph,vslsph.
+// Each method is one benchmark run of one iteration (the simulation is the
+// measurement; repeating it would only multiply minutes). Setup (seeding,
+// boundary volumes) is excluded from the timing. Counters: dt_ms, ms_per_step,
+// ns_ms_per_step, iterations, density_err_mean_pct, density_err_max_pct, steps,
+// particles.
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <chrono>
+#include <iostream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "sim/scene.h"
+#include "sim/simulation.h"
+#include "sim/sph_ops.h"
+
+namespace vslsph {
+namespace {
+
+struct BenchConfig {
+  std::string scene = std::string(VSLSPH_SOURCE_DIR) + "/scenes/dam_break_3d.json";
+  double time_s = 0.1;
+  std::vector<std::string> methods = {"wcsph", "pcisph", "iisph", "dfsph", "vslsph"};
+};
+
+template <int D>
+void run_method(benchmark::State& state, const Scene& scene, const std::string& method, double end_s) {
+  for (auto _ : state) {
+    state.PauseTiming();
+    Simulation<D> sim(scene, method);
+    state.ResumeTiming();
+    long steps = 0, iterations = 0;
+    double err_sum = 0, err_max = 0;
+    const double ns_before = sim.world().neighbor_search_s;
+    const auto start = std::chrono::steady_clock::now();
+    double measure_s = 0;  // time spent on the error figures below, not the solver's
+    while (sim.world().time_s < end_s - 1e-12) {
+      const StepReport r = sim.step(end_s - sim.world().time_s);
+      ++steps;
+      iterations += r.iterations;
+      // Densities the step computed (before its position update).
+      const auto m0 = std::chrono::steady_clock::now();
+      const auto& f = sim.world().fluid;
+      const double err = mean_compression_error(f.rho, sim.world().rest_density);
+      err_sum += err;
+      double e_max = 0;
+      for (Real rho : f.rho) e_max = std::max(e_max, double(rho / sim.world().rest_density - 1));
+      err_max = std::max(err_max, e_max);
+      measure_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - m0).count();
+    }
+    const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    state.PauseTiming();
+    const double ns = sim.world().neighbor_search_s - ns_before;
+    state.counters["steps"] = double(steps);
+    state.counters["particles"] = double(sim.world().fluid.size());
+    state.counters["dt_ms"] = 1e3 * sim.world().time_s / double(steps);
+    state.counters["ns_ms_per_step"] = 1e3 * ns / double(steps);
+    state.counters["iterations"] = double(iterations) / double(steps);
+    state.counters["density_err_mean_pct"] = 100 * err_sum / double(steps);
+    state.counters["density_err_max_pct"] = 100 * err_max;
+    state.counters["ms_per_step"] = 1e3 * (wall_s - measure_s) / double(steps);
+    state.ResumeTiming();
+  }
+}
+
+std::vector<std::string> split(const std::string& list) {
+  std::vector<std::string> out;
+  std::stringstream ss(list);
+  for (std::string item; std::getline(ss, item, ',');)
+    if (!item.empty()) out.push_back(item);
+  return out;
+}
+
+}  // namespace
+}  // namespace vslsph
+
+int main(int argc, char** argv) {
+  using namespace vslsph;
+  BenchConfig config;
+  // Our own flags first; the rest go to Google Benchmark.
+  std::vector<char*> rest = {argv[0]};
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if ((a == "--scene" || a == "--time" || a == "--methods") && i + 1 < argc) {
+      const std::string v = argv[++i];
+      if (a == "--scene") config.scene = v;
+      else if (a == "--time") config.time_s = std::stod(v);
+      else config.methods = split(v);
+    } else {
+      rest.push_back(argv[i]);
+    }
+  }
+  int bench_argc = int(rest.size());
+  benchmark::Initialize(&bench_argc, rest.data());
+  Scene scene;
+  try {
+    scene = load_scene(config.scene);
+  } catch (const std::exception& e) {
+    std::cerr << e.what() << "\n";
+    return 2;
+  }
+  for (const std::string& method : config.methods) {
+    const std::string name = "Solver/" + method + "/" + scene.name;
+    auto* b = benchmark::RegisterBenchmark(name.c_str(), [scene, method, config](benchmark::State& st) {
+      if (scene.dimension == 2) run_method<2>(st, scene, method, config.time_s);
+      else run_method<3>(st, scene, method, config.time_s);
+    });
+    b->Iterations(1)->Unit(benchmark::kSecond)->UseRealTime();
+  }
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

@@ -1,0 +1,72 @@
+// Pair forces with variable h are equal and opposite (Li et al. 2023, Eq. 17
+// with the averaged kernel): a gravity-free cloud of random particles with
+// random h and no walls keeps its total momentum to round-off.
+#include <gtest/gtest.h>
+
+#include "sim/effects/viscosity_standard.h"
+#include "sim/solvers/vslsph/vslsph.h"
+#include "tests/solvers/solver_test_util.h"
+
+namespace vslsph {
+namespace {
+
+template <int D>
+void check_pair_forces_cancel() {
+  World<D> w = test::random_cloud<D>(D == 2 ? 300 : 600, D == 2 ? 0.25 : 0.15, 0.01, 0.8, 1.4);
+  update_neighbors(w);
+  compute_density(w);
+  // Unclamped linear pressure, so that both signs occur.
+  for (std::size_t i = 0; i < w.fluid.size(); ++i) w.fluid.p[i] = 1e5 * (w.fluid.rho[i] / w.rest_density - 1);
+  std::fill(w.fluid.a.begin(), w.fluid.a.end(), Vec<D>::Zero());
+  add_eq17_pressure_acceleration(w);
+  ViscosityStandard<D>(1e-2, 0).add_acceleration(w);
+  Vec<D> sum = Vec<D>::Zero();
+  double scale = 0;
+  for (std::size_t i = 0; i < w.fluid.size(); ++i) {
+    sum += w.fluid.mass[i] * w.fluid.a[i];
+    scale += (w.fluid.mass[i] * w.fluid.a[i]).norm();
+  }
+  ASSERT_GT(scale, 0);
+  EXPECT_LT(sum.norm(), 1e-13 * scale) << D << "D: net force " << sum.transpose() << " of total |f| " << scale;
+}
+
+TEST(SolverMomentum, PairForcesCancel2D) { check_pair_forces_cancel<2>(); }
+TEST(SolverMomentum, PairForcesCancel3D) { check_pair_forces_cancel<3>(); }
+
+// Whole VSLSPH steps, h updated every step (reference reading with bounds that
+// let h fall and rise), no gravity, no walls: momentum changes by round-off only.
+template <int D>
+void check_steps_conserve_momentum(HUpdateRule rule) {
+  World<D> w = test::random_cloud<D>(D == 2 ? 300 : 600, D == 2 ? 0.25 : 0.15, 0.01, 0.9, 1.2);
+  EquationOfState eos;
+  eos.kind = EquationOfState::Kind::kLinear;
+  eos.speed_of_sound = 10;
+  eos.stiffness = w.rest_density * 100;
+  eos.exponent = 1;
+  eos.clamp_negative = false;
+  HBounds bounds;
+  bounds.min_factor = 0.7;
+  Vslsph<D> solver(eos, rule, bounds);
+  const Vec<D> p0 = test::total_momentum(w);
+  double scale = 0;
+  for (std::size_t i = 0; i < w.fluid.size(); ++i) scale += w.fluid.mass[i] * w.fluid.v[i].norm();
+  double h_spread = 0;
+  for (int s = 0; s < 20; ++s) {
+    solver.step(w, 1e-3);
+    const auto [lo, hi] = std::minmax_element(w.fluid.h.begin(), w.fluid.h.end());
+    h_spread = std::max(h_spread, *hi / *lo);
+  }
+  EXPECT_GT(h_spread, 1.05) << "h did not vary: the test would not exercise variable h";
+  const Vec<D> dp = test::total_momentum(w) - p0;
+  EXPECT_LT(dp.norm(), 1e-13 * scale) << D << "D " << h_update_rule_name(rule) << ": momentum change "
+                                      << dp.transpose() << " of sum m|v| " << scale;
+}
+
+TEST(SolverMomentum, VslsphStepsConserveMomentum2D) { check_steps_conserve_momentum<2>(HUpdateRule::kReference); }
+TEST(SolverMomentum, VslsphStepsConserveMomentum3D) { check_steps_conserve_momentum<3>(HUpdateRule::kReference); }
+TEST(SolverMomentum, VslsphIncrementalConservesMomentum2D) {
+  check_steps_conserve_momentum<2>(HUpdateRule::kIncremental);
+}
+
+}  // namespace
+}  // namespace vslsph
