@@ -61,6 +61,7 @@ Simulation<D>::Simulation(const Scene& scene, const std::string& solver_override
   domain_max_ = to_vec<D>(keep_box.max);
   for (const EmitterDesc& e : scene.emitters) emitters_.emplace_back(e, scene.spacing());
   next_id_ = Index(w.fluid.size());
+  if (!scene.obstacles.empty()) obstacles_ = std::make_unique<ObstacleSet>(scene.obstacles);
 }
 
 template <int D>
@@ -83,10 +84,26 @@ StepReport Simulation<D>::step(Real dt_limit_s) {
     const std::vector<Index> order = w.fluid_grid.sorted();
     w.fluid.permute(order);
     solver_->on_permute(order);
+    ++w.storage_generation;
   }
+  if constexpr (D == 3)
+    if (obstacles_) x_before_ = w.fluid.x;
   const StepReport report = solver_->step(w, dt_limit_s);
   w.time_s += report.dt_s;
   ++w.step;
+
+  // Mesh obstacles: a particle whose step crossed a surface is stopped there
+  // (sim/mesh/obstacle_set.h), so that none is ever inside an obstacle.
+  if constexpr (D == 3) {
+    if (obstacles_) {
+      long corrected = 0;
+      const std::ptrdiff_t count = std::ptrdiff_t(w.fluid.size());
+#pragma omp parallel for reduction(+ : corrected) schedule(dynamic, 256)
+      for (std::ptrdiff_t i = 0; i < count; ++i)
+        if (obstacles_->constrain(x_before_[i], &w.fluid.x[i], &w.fluid.v[i], w.particle_radius)) ++corrected;
+      obstacle_corrections_ += corrected;
+    }
+  }
 
   // Particles outside the domain box have left the simulation: remove them.
   // Non-finite state means the solver diverged: stop with the particle named.
@@ -108,6 +125,7 @@ StepReport Simulation<D>::step(Real dt_limit_s) {
   if (outside > 0) {
     w.fluid.compact(keep);
     solver_->on_compact(keep);
+    ++w.storage_generation;
     removed_ += outside;
   }
 
@@ -116,13 +134,20 @@ StepReport Simulation<D>::step(Real dt_limit_s) {
     const std::size_t before = w.fluid.size();
     const Real mass = w.rest_density * std::pow(w.spacing(), Real(D));
     for (Emitter<D>& e : emitters_) e.emit(w.time_s, mass, scene_.support(), w.rest_density, &w.fluid, &next_id_);
-    if (w.fluid.size() > before) solver_->on_append(w.fluid.size() - before);
+    if (w.fluid.size() > before) {
+      solver_->on_append(w.fluid.size() - before);
+      ++w.storage_generation;
+    }
   }
   return report;
 }
 
 template <int D>
 void Simulation<D>::advance_to(Real t_end_s, FrameAccumulator* acc, Progress* progress) {
+  // Candidate neighbour lists restart at every frame, so that a run resumed
+  // from a frame's checkpoint builds the same lists (in the same order) as
+  // the uninterrupted run: the results then agree bit for bit.
+  ++world_.storage_generation;
   World<D>& w = world_;
   const auto start = std::chrono::steady_clock::now();
   const Real ns_before = w.neighbor_search_s;

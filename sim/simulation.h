@@ -9,6 +9,7 @@
 #include <string>
 
 #include "sim/emitters/emitter.h"
+#include "sim/mesh/obstacle_set.h"
 #include "sim/progress.h"
 #include "sim/solver.h"
 #include "sim/world.h"
@@ -54,6 +55,8 @@ class Simulation {
   const std::vector<Emitter<D>>& emitters() const { return emitters_; }
   /// Particles the emitters have added so far.
   std::size_t emitted() const;
+  /// Particle moves of the mesh collision safety net so far (ObstacleSet::constrain).
+  long obstacle_corrections() const { return obstacle_corrections_; }
 
   /// One solver step of at most dt_limit_s; then removes particles that left
   /// the domain and checks for non-finite state (throws std::runtime_error).
@@ -77,6 +80,9 @@ class Simulation {
   bool initialized_ = false;
   std::vector<Emitter<D>> emitters_;
   Index next_id_ = 0;  ///< id of the next emitted particle
+  std::unique_ptr<ObstacleSet> obstacles_;  ///< 3D scenes with mesh obstacles
+  VecArray<D> x_before_;                    ///< positions before the step (safety net)
+  long obstacle_corrections_ = 0;
 };
 
 /// Counts and estimates that `vslsph check` prints, without simulating.

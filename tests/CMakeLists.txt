@@ -10,11 +10,36 @@ function(vslsph_add_test_suite name folder label)
   target_compile_definitions(${name} PRIVATE VSLSPH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                              VSLSPH_BINARY="$<TARGET_FILE:vslsph>")
   add_dependencies(${name} vslsph)
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${label})
+  # Passive OpenMP waits: CTest runs suites side by side on 2 cores, and
+  # spinning threads of one test then starve the other (tests ran 100x slower).
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${label} ENVIRONMENT OMP_WAIT_POLICY=PASSIVE)
 endfunction()
 
 vslsph_add_test_suite(sim_tests sim unit vslsph_sim)
+vslsph_add_test_suite(solver_tests solvers unit vslsph_sim)
+vslsph_add_test_suite(mesh_tests mesh unit vslsph_sim)
 vslsph_add_test_suite(integration_tests integration integration vslsph_sim)
 vslsph_add_test_suite(slow_tests slow slow vslsph_sim)
 vslsph_add_test_suite(surface_tests surface unit vslsph_surface vslsph_sim)
 vslsph_add_test_suite(render_tests render unit vslsph_render vslsph_sim)
+
+# DCC round trips (tests/dcc/): our VDB caches read by readers that are not our code. They run
+# Debian's /usr/bin/python3 (python3-openvdb lives there), preferred over a python3 on PATH.
+# Exit code 77 means skipped (pyopenvdb or blender not installed). The Blender test is labelled
+# dcc, outside the fast set (scripts/test excludes slow|dcc): `ctest -L dcc`.
+find_program(VSLSPH_DCC_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+find_program(VSLSPH_DCC_PYTHON NAMES python3)
+if(VSLSPH_DCC_PYTHON)
+  set(vslsph_dcc_python ${VSLSPH_DCC_PYTHON})
+else()
+  set(vslsph_dcc_python sh -c "echo 'SKIP: no python3 found when configuring'; exit 77" --)
+endif()
+add_test(NAME dcc_pyopenvdb_reads_surface_and_points
+         COMMAND ${vslsph_dcc_python} ${CMAKE_CURRENT_SOURCE_DIR}/dcc/pyopenvdb_check.py
+                 --vslsph $<TARGET_FILE:vslsph> --scene ${PROJECT_SOURCE_DIR}/scenes/tests/dam_break_3d_tiny.json)
+set_tests_properties(dcc_pyopenvdb_reads_surface_and_points PROPERTIES LABELS unit SKIP_RETURN_CODE 77 TIMEOUT 300)
+add_test(NAME dcc_blender_imports_and_renders_volume
+         COMMAND ${vslsph_dcc_python} ${CMAKE_CURRENT_SOURCE_DIR}/dcc/blender_check.py
+                 --vslsph $<TARGET_FILE:vslsph> --scene ${PROJECT_SOURCE_DIR}/scenes/tests/dam_break_3d_tiny.json
+                 --png ${PROJECT_SOURCE_DIR}/docs/img/blender_volume.png)
+set_tests_properties(dcc_blender_imports_and_renders_volume PROPERTIES LABELS dcc SKIP_RETURN_CODE 77 TIMEOUT 1800)

@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include <Eigen/Geometry>
+
 #include "sim/json_reader.h"
 
 namespace vslsph {

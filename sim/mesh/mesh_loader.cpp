@@ -1,5 +1,6 @@
 #include "sim/mesh/mesh_loader.h"
 
+#include <assimp/Exporter.hpp>
 #include <assimp/Importer.hpp>
 #include <assimp/config.h>
 #include <assimp/postprocess.h>
@@ -9,6 +10,8 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <sstream>
+#include <stdexcept>
 
 #include "sim/json_reader.h"
 
@@ -23,6 +26,58 @@ void check_readable(const std::string& path, const std::string& scene_file, cons
   if (fs::is_directory(st)) throw InputError(scene_file, field, "mesh file \"" + path + "\" is a directory");
   if (fs::file_size(path, ec) == 0 || ec)
     throw InputError(scene_file, field, "mesh file \"" + path + "\" is empty");
+}
+
+std::size_t ply_type_size(const std::string& t) {
+  if (t == "char" || t == "uchar" || t == "int8" || t == "uint8") return 1;
+  if (t == "short" || t == "ushort" || t == "int16" || t == "uint16") return 2;
+  if (t == "int" || t == "uint" || t == "float" || t == "int32" || t == "uint32" || t == "float32") return 4;
+  if (t == "double" || t == "float64") return 8;
+  return 0;
+}
+
+// assimp 5.2's PLY reader crashes on truncated binary files: check that the
+// file holds at least the bytes its header announces (lists count 3 entries).
+void check_binary_ply_size(const std::string& path, const std::string& scene_file, const std::string& field) {
+  std::ifstream in(path, std::ios::binary);
+  std::string line;
+  if (!std::getline(in, line) || line.rfind("ply", 0) != 0) return;
+  bool binary = false;
+  std::uint64_t need = 0, count = 0;
+  while (std::getline(in, line)) {
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    std::istringstream words(line);
+    std::string key;
+    words >> key;
+    if (key == "format") {
+      std::string kind;
+      words >> kind;
+      binary = kind.rfind("binary", 0) == 0;
+    } else if (key == "element") {
+      std::string name;
+      words >> name >> count;
+    } else if (key == "property") {
+      std::string type;
+      words >> type;
+      if (type == "list") {
+        std::string count_type, item_type;
+        words >> count_type >> item_type;
+        need += count * (ply_type_size(count_type) + 3 * ply_type_size(item_type));
+      } else {
+        need += count * ply_type_size(type);
+      }
+    } else if (key == "end_header") {
+      break;
+    }
+  }
+  if (!binary || !in) return;
+  const std::uint64_t header = std::uint64_t(in.tellg());
+  std::error_code ec;
+  const std::uint64_t size = fs::file_size(path, ec);
+  if (!ec && size < header + need)
+    throw InputError(scene_file, field,
+                     "mesh file \"" + path + "\" is truncated or corrupt: its PLY header announces at least " +
+                         std::to_string(need) + " bytes of data, the file holds " + std::to_string(size - header));
 }
 
 }  // namespace
@@ -47,6 +102,7 @@ std::string file_digest(const std::string& path, const std::string& scene_file, 
 
 TriMesh load_mesh(const std::string& path, const std::string& scene_file, const std::string& field) {
   check_readable(path, scene_file, field);
+  check_binary_ply_size(path, scene_file, field);
   Assimp::Importer importer;
   // Drop everything but positions so that JoinIdenticalVertices welds by position
   // (STL and OBJ store one vertex per face corner, with per-corner normals).
@@ -90,6 +146,33 @@ TriMesh load_mesh(const std::string& path, const std::string& scene_file, const 
   for (const Vec3& v : mesh.vertices)
     if (!v.allFinite()) throw InputError(scene_file, field, "mesh file \"" + path + "\" has non-finite vertices");
   return mesh;
+}
+
+void export_mesh(const TriMesh& mesh, const std::string& path, const std::string& format) {
+  aiScene scene;  // its destructor frees everything allocated below
+  scene.mRootNode = new aiNode();
+  scene.mMaterials = new aiMaterial*[1]{new aiMaterial()};
+  scene.mNumMaterials = 1;
+  aiMesh* m = new aiMesh();
+  scene.mMeshes = new aiMesh*[1]{m};
+  scene.mNumMeshes = 1;
+  scene.mRootNode->mMeshes = new unsigned[1]{0};
+  scene.mRootNode->mNumMeshes = 1;
+  m->mMaterialIndex = 0;
+  m->mPrimitiveTypes = aiPrimitiveType_TRIANGLE;
+  m->mNumVertices = unsigned(mesh.vertices.size());
+  m->mVertices = new aiVector3D[mesh.vertices.size()];
+  for (std::size_t i = 0; i < mesh.vertices.size(); ++i)
+    m->mVertices[i] = aiVector3D(float(mesh.vertices[i][0]), float(mesh.vertices[i][1]), float(mesh.vertices[i][2]));
+  m->mNumFaces = unsigned(mesh.triangles.size());
+  m->mFaces = new aiFace[mesh.triangles.size()];
+  for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
+    m->mFaces[t].mNumIndices = 3;
+    m->mFaces[t].mIndices = new unsigned[3]{mesh.triangles[t][0], mesh.triangles[t][1], mesh.triangles[t][2]};
+  }
+  Assimp::Exporter exporter;
+  if (exporter.Export(&scene, format, path) != aiReturn_SUCCESS)
+    throw std::runtime_error(path + ": cannot export the mesh as \"" + format + "\": " + exporter.GetErrorString());
 }
 
 }  // namespace vslsph

@@ -23,6 +23,11 @@ namespace vslsph {
 /// missing, empty, unreadable, not a mesh, or holds no triangle.
 TriMesh load_mesh(const std::string& path, const std::string& scene_file, const std::string& field);
 
+/// Writes `mesh` through assimp's exporters, for tools and tests; `format` is
+/// an assimp export id: "obj", "stl", "stlb", "ply", "plyb", "gltf2", "glb2",
+/// "fbx", "fbxa", "collada", ... Throws std::runtime_error naming the file.
+void export_mesh(const TriMesh& mesh, const std::string& path, const std::string& format);
+
 /// FNV-1a digest of a file's bytes (hex), for cache keys and checkpoint
 /// guards. Throws InputError like load_mesh if the file cannot be read.
 std::string file_digest(const std::string& path, const std::string& scene_file, const std::string& field);

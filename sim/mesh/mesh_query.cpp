@@ -184,6 +184,46 @@ bool MeshQuery::closest_point(const Vec3& x, Real max_distance, Vec3* out, std::
   return found;
 }
 
+bool MeshQuery::segment_hit(const Vec3& a, const Vec3& b, Real* t_out, Vec3* normal) const {
+  const Vec3 lo = a.cwiseMin(b), hi = a.cwiseMax(b);
+  if ((hi.array() < lower_.array()).any() || (lo.array() > upper_.array()).any()) return false;
+  Eigen::Matrix<long, 3, 1> c0, c1;
+  for (int d = 0; d < 3; ++d) {
+    c0[d] = std::clamp(long((lo[d] - origin3_[d]) / cell3_), 0L, dims3_[d] - 1);
+    c1[d] = std::clamp(long((hi[d] - origin3_[d]) / cell3_), 0L, dims3_[d] - 1);
+  }
+  const Vec3 dir = b - a;
+  Real best = std::numeric_limits<Real>::infinity();
+  for (long z = c0[2]; z <= c1[2]; ++z)
+    for (long y = c0[1]; y <= c1[1]; ++y)
+      for (long x = c0[0]; x <= c1[0]; ++x) {
+        const std::size_t c = std::size_t((z * dims3_[1] + y) * dims3_[0] + x);
+        for (Index k = start3_[c]; k < start3_[c + 1]; ++k) {
+          // Moller and Trumbore 1997, two-sided.
+          const auto& tri = mesh_->triangles[items3_[k]];
+          const Vec3& p0 = mesh_->vertices[tri[0]];
+          const Vec3 e1 = mesh_->vertices[tri[1]] - p0, e2 = mesh_->vertices[tri[2]] - p0;
+          const Vec3 pv = dir.cross(e2);
+          const Real det = e1.dot(pv);
+          if (std::abs(det) < Real(1e-300)) continue;
+          const Real inv = 1 / det;
+          const Vec3 tv = a - p0;
+          const Real u = tv.dot(pv) * inv;
+          if (u < 0 || u > 1) continue;
+          const Vec3 qv = tv.cross(e1);
+          const Real v = dir.dot(qv) * inv;
+          if (v < 0 || u + v > 1) continue;
+          const Real t = e2.dot(qv) * inv;
+          if (t < 0 || t > 1 || t >= best) continue;
+          best = t;
+          *normal = e1.cross(e2).normalized();
+        }
+      }
+  if (!std::isfinite(best)) return false;
+  *t_out = best;
+  return true;
+}
+
 Real MeshQuery::distance(const Vec3& x, Real max_distance) const {
   Vec3 q;
   return closest_point(x, max_distance, &q) ? (q - x).norm() : max_distance;

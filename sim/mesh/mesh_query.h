@@ -33,6 +33,10 @@ class MeshQuery {
   bool ray_parity(const Vec3& x, int axis) const;
   /// Distance from x to the surface if it is below max_distance, else max_distance (m).
   Real distance(const Vec3& x, Real max_distance) const;
+  /// First crossing of the segment a -> b with the surface: the parameter
+  /// t in [0, 1] of the hit point a + t (b - a) and the hit triangle's unit
+  /// normal. False if the segment crosses no triangle.
+  bool segment_hit(const Vec3& a, const Vec3& b, Real* t, Vec3* normal) const;
   /// Closest surface point to x among triangles within max_distance; returns
   /// false (and leaves *out) if there is none.
   bool closest_point(const Vec3& x, Real max_distance, Vec3* out, std::size_t* triangle = nullptr) const;

@@ -29,8 +29,8 @@ namespace vslsph {
 struct SurfaceSamplingOptions {
   Real spacing = 0;                  ///< target distance between neighbouring samples, m
   Real feature_angle_deg = 30;       ///< dihedral angle above which an edge is sharp
-  Real min_distance_factor = 0.85;   ///< Poisson-disk radius / spacing
-  int relax_iterations = 8;
+  Real min_distance_factor = 0.78;   ///< Poisson-disk radius / spacing
+  int relax_iterations = 20;
 };
 
 /// What the sampler made, for tests and messages.

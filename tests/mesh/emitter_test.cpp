@@ -1,0 +1,129 @@
+// Emitters: particle count against the analytic rate speed * A / s^D, stable
+// ids, the stop time, and exact checkpoints of a run with an emitter.
+#include <gtest/gtest.h>
+
+#include <set>
+#include <sstream>
+
+#include "sim/scene.h"
+#include "sim/simulation.h"
+
+namespace vslsph {
+namespace {
+
+std::string emitter_scene(const std::string& emitter, int dimension = 3, const std::string& fluid = "") {
+  if (dimension == 2)
+    return R"({"dimension": 2, "particle_radius": 0.01, "domain": {"min": [0, 0], "max": [1, 1]},)" + fluid +
+           R"("emitters": [)" + emitter + R"(], "time": {"end": 0.3, "dt_max": 0.001},
+           "solver": {"method": "wcsph", "speed_of_sound": 20}})";
+  return R"({"dimension": 3, "particle_radius": 0.01, "domain": {"min": [0, 0, 0], "max": [0.4, 0.6, 0.4]},)" +
+         fluid + R"("emitters": [)" + emitter + R"(], "time": {"end": 0.3, "dt_max": 0.001},
+         "solver": {"method": "wcsph", "speed_of_sound": 20}})";
+}
+
+// Steps to t_end checking after every step that the particle count follows
+// the analytic rate within one layer, and that ids stay unique.
+template <int D>
+void check_rate(Simulation<D>& sim, Real analytic_per_layer, Real speed, Real start, Real stop, Real t_end,
+                std::size_t initial) {
+  const Emitter<D>& e = sim.emitters().at(0);
+  const Real s = sim.world().spacing();
+  const Real layer = Real(e.layer_size());
+  // The lattice discretises the nozzle's area within a few percent.
+  EXPECT_NEAR(layer, analytic_per_layer, 0.05 * analytic_per_layer);
+  const Real rate = layer * speed / s;  // particles per second
+  long steps = 0;
+  while (sim.world().time_s < t_end) {
+    const StepReport r = sim.step(t_end - sim.world().time_s);
+    ASSERT_LT(r.dt_s * speed, s) << "a step longer than one layer interval";
+    ++steps;
+    const Real t = sim.world().time_s;
+    const Real active = std::max(Real(0), std::min(t, stop) - start);
+    const Real expected = t < start ? 0 : rate * active;
+    const Real emitted = Real(sim.world().fluid.size() - initial + std::size_t(sim.removed()));
+    ASSERT_LE(std::abs(emitted - expected), layer + 1e-9) << "t = " << t << " s";
+  }
+  EXPECT_GT(steps, 100);
+  std::set<Index> ids(sim.world().fluid.id.begin(), sim.world().fluid.id.end());
+  EXPECT_EQ(ids.size(), sim.world().fluid.size()) << "duplicate ids";
+  // Ids continue after the initial ones; particles that left the domain took theirs along.
+  EXPECT_EQ(std::size_t(*ids.rbegin()) + 1, initial + sim.emitted());
+  EXPECT_EQ(sim.world().fluid.size() + std::size_t(sim.removed()), initial + sim.emitted());
+}
+
+TEST(Emitter, CircularNozzleFollowsTheAnalyticRate) {
+  // R = 0.1 m at s = 0.02 m: pi R^2 / s^2 = 78.5 per layer (the lattice holds 81).
+  const Scene scene = parse_scene(emitter_scene(R"({"position": [0.2, 0.5, 0.2], "direction": [0, -1, 0],
+      "speed": 1.5, "radius": 0.1, "start": 0.02, "stop": 0.2})"), "e.json");
+  Simulation<3> sim(scene);
+  check_rate(sim, kPi * 0.1 * 0.1 / (0.02 * 0.02), 1.5, 0.02, 0.2, 0.3, 0);
+  // After the stop: exactly ceil((stop - start) speed / s) layers.
+  const std::size_t layers = std::size_t(std::ceil((0.2 - 0.02) * 1.5 / 0.02 - 1e-9));
+  EXPECT_EQ(sim.emitted(), layers * sim.emitters()[0].layer_size());
+}
+
+TEST(Emitter, RectangularNozzleBesideInitialFluid) {
+  const Scene scene = parse_scene(
+      emitter_scene(R"({"shape": "rectangle", "position": [0.05, 0.4, 0.2], "direction": [1, 0, 0],
+      "speed": 2, "size": [0.1, 0.06]})",
+                    3, R"("fluid": [{"box": {"min": [0.2, 0, 0], "max": [0.4, 0.1, 0.4]}}],)"),
+      "e.json");
+  Simulation<3> sim(scene);
+  const std::size_t initial = sim.world().fluid.size();
+  EXPECT_EQ(initial, 10u * 5u * 20u);
+  EXPECT_EQ(sim.emitters()[0].layer_size(), 5u * 3u);  // w h / s^2 exactly
+  check_rate(sim, 0.1 * 0.06 / (0.02 * 0.02), 2.0, 0, 1e9, 0.2, initial);
+}
+
+TEST(Emitter, TwoDimensionalSegment) {
+  const Scene scene = parse_scene(emitter_scene(R"({"position": [0.5, 0.8], "direction": [0, -1],
+      "speed": 1, "radius": 0.05})", 2), "e.json");
+  Simulation<2> sim(scene);
+  check_rate(sim, 2 * 0.05 / 0.02, 1.0, 0, 1e9, 0.25, 0);
+}
+
+TEST(Emitter, CheckpointResumesExactly) {
+  const Scene scene = parse_scene(emitter_scene(R"({"position": [0.2, 0.5, 0.2], "direction": [0.3, -1, 0],
+      "speed": 1.5, "radius": 0.04, "stop": 0.25})"), "e.json");
+  Simulation<3> a(scene);
+  while (a.world().time_s < 0.1) a.step(0.1 - a.world().time_s);
+  std::stringstream state;
+  a.save_checkpoint(state, 1);
+  Simulation<3> b(scene);
+  b.load_checkpoint(state);
+  EXPECT_EQ(b.emitted(), a.emitted());
+  for (int k = 0; k < 150; ++k) {
+    a.step(1);
+    b.step(1);
+  }
+  ASSERT_EQ(a.world().fluid.size(), b.world().fluid.size());
+  ASSERT_GT(a.emitted(), b.world().fluid.size() / 2);
+  EXPECT_EQ(a.world().time_s, b.world().time_s);
+  EXPECT_EQ(a.world().fluid.id, b.world().fluid.id);
+  for (std::size_t i = 0; i < a.world().fluid.size(); ++i) ASSERT_EQ(a.world().fluid.x[i], b.world().fluid.x[i]) << i;
+}
+
+TEST(Emitter, BadParametersNameTheField) {
+  auto field_of = [](const std::string& emitter) {
+    try {
+      parse_scene(emitter_scene(emitter), "e.json");
+    } catch (const InputError& e) {
+      return e.field();
+    }
+    return std::string("accepted");
+  };
+  EXPECT_EQ(field_of(R"({"position": [0.2, 0.5, 0.2], "direction": [0, 0, 0], "speed": 1, "radius": 0.05})"),
+            "emitters[0].direction");
+  EXPECT_EQ(field_of(R"({"position": [0.2, 0.5, 0.2], "direction": [0, -1, 0], "speed": 1})"), "emitters[0].radius");
+  EXPECT_EQ(field_of(R"({"position": [0.2, 0.5, 0.2], "direction": [0, -1, 0], "speed": 1, "radius": 0.05,
+                         "start": 1, "stop": 0.5})"),
+            "emitters[0].stop");
+  EXPECT_EQ(field_of(R"({"position": [0.2, 5, 0.2], "direction": [0, -1, 0], "speed": 1, "radius": 0.05})"),
+            "emitters[0].position");
+  EXPECT_EQ(field_of(R"({"position": [0.2, 0.5, 0.2], "direction": [0, -1, 0], "speed": 1, "radius": 0.05,
+                         "sped": 2})"),
+            "emitters[0].sped");
+}
+
+}  // namespace
+}  // namespace vslsph
