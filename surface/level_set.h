@@ -1,0 +1,105 @@
+#pragma once
+// Particle frame -> narrow-band level set (signed distance, negative inside)
+// with each particle's own radius, then smoothing filters. This is the only
+// header of surface/ in front of OpenVDB: surface/level_set_vdb.cpp is the
+// translation unit that includes it (with surface/vdb_info.cpp for `info`).
+//
+// Pipeline (see docs/dcc.md and docs/scene-format.md, section "surface"):
+//  1. Rasterise: the union of spheres, one per particle, of radius
+//       R_i = radius_scale * pscale_i,   pscale_i = r h_i / h0,
+//     with OpenVDB's ParticlesToLevelSet (Museth, "VDB", ACM TOG 32(3), 2013;
+//     the particle-union signed distance of Zhu & Bridson 2005 without their
+//     kernel-weighted centre, i.e. their eq. 1 with one particle at a time).
+//     h_i is the SUPPORT radius; h_i / h0 is the particle's own length scale
+//     (VSLSPH grows h where the fluid thins out), so pscale_i is the radius
+//     of the particle as the simulation sees it: half its spacing at its own
+//     h, r at rest. Particles with R_i below min_radius_voxels (OpenVDB's
+//     Rmin) are skipped: they are COUNTED (RasterStats::too_small) and reported.
+//  2. Filter: the scene's list of LevelSetFilter steps in order (dilate /
+//     erode by a distance, Gaussian / mean / median by a voxel width, mean
+//     curvature / Laplacian flow by iterations). A dilation followed by an
+//     equal erosion is a morphological closing: it fills the pores and the
+//     grooves between neighbouring spheres without moving flat faces.
+//  3. The velocity grid "vel" holds the velocity of the closest particle per
+//     voxel of the rasterised band (ParticlesToLevelSet's attribute transfer),
+//     restricted to the final band's topology; voxels that only the filters
+//     added carry zero.
+
+#include <array>
+#include <cstddef>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "sim/io/particle_frame.h"
+#include "surface/triangle_mesh.h"
+
+namespace vslsph {
+
+/// One smoothing step on the level set (OpenVDB tools::LevelSetFilter).
+struct FilterStep {
+  enum class Kind { kDilate, kErode, kGaussian, kMean, kMedian, kMeanCurvature, kLaplacian };
+  Kind kind = Kind::kGaussian;
+  double distance_m = 0;  ///< dilate / erode: offset of the surface, m (>= 0)
+  int width_voxels = 1;   ///< gaussian / mean / median: stencil half width, voxels
+  int iterations = 1;     ///< how many times the step is applied
+};
+
+/// Parameters of the rasterise-and-filter stage (all lengths in metres).
+struct LevelSetParams {
+  double voxel_size_m = 0.01;       ///< fixed for a whole sequence
+  double radius_scale = 1.0;        ///< sphere radius = radius_scale * pscale
+  double half_width_voxels = 3.0;   ///< narrow-band half width (OpenVDB's default)
+  double min_radius_voxels = 1.5;   ///< OpenVDB's Rmin: smaller spheres are skipped and counted
+  std::vector<FilterStep> filters;  ///< applied in order after rasterising
+  bool velocity = true;             ///< also build the "vel" grid
+};
+
+/// What rasterising and filtering did, for reports and VDB metadata.
+struct RasterStats {
+  std::size_t particles = 0;   ///< particles in the frame
+  std::size_t too_small = 0;   ///< skipped: R_i < min_radius_voxels * voxel (OpenVDB's Rmin test)
+  double min_sphere_radius_m = 0, max_sphere_radius_m = 0;  ///< over all particles, m
+  double rasterise_s = 0, filter_s = 0;                     ///< wall time, s
+};
+
+/// A finished surface: the level set "surface" and optionally "vel". Opaque:
+/// the OpenVDB grids live behind it.
+class SurfaceVolume {
+ public:
+  struct Impl;
+  explicit SurfaceVolume(std::unique_ptr<Impl> impl);
+  ~SurfaceVolume();
+  SurfaceVolume(SurfaceVolume&&) noexcept;
+  SurfaceVolume& operator=(SurfaceVolume&&) noexcept;
+
+  double voxel_size_m() const;
+  const RasterStats& stats() const;
+  /// Trilinearly interpolated signed distance at a world point, m (negative
+  /// inside; +/- half width far away).
+  double signed_distance(const std::array<double, 3>& p_m) const;
+  /// Interpolated velocity at a world point, m/s (zero outside "vel").
+  std::array<double, 3> velocity(const std::array<double, 3>& p_m) const;
+  /// Enclosed volume (m^3) and surface area (m^2), OpenVDB LevelSetMeasure.
+  double volume_m3() const;
+  double area_m2() const;
+  std::size_t active_voxels() const;
+  /// World bounds of the interior (voxels with negative distance), m; empty
+  /// surface: min > max.
+  void interior_bounds(std::array<double, 3>* min_m, std::array<double, 3>* max_m) const;
+  /// Isosurface (OpenVDB volumeToMesh), triangles wound counter-clockwise
+  /// seen from outside. adaptivity in [0, 1]; isovalue in metres.
+  TriangleMesh mesh(double adaptivity, double isovalue_m = 0) const;
+  /// Writes "surface" (and "vel") to a VDB file atomically, with metadata
+  /// time_s, frame and the RasterStats counts. Throws std::runtime_error.
+  void write_vdb(const std::string& path, int frame, double time_s) const;
+
+ private:
+  std::unique_ptr<Impl> impl_;
+};
+
+/// Rasterises and filters one frame. Throws std::invalid_argument on bad
+/// parameters, std::runtime_error on frames without pscale.
+SurfaceVolume build_surface(const ParticleFrame& frame, const LevelSetParams& params);
+
+}  // namespace vslsph

@@ -1,0 +1,84 @@
+#include "surface/surface_params.h"
+
+#include "sim/json_reader.h"
+
+namespace vslsph {
+
+// (6 / pi)^(1/3): the sphere with the volume (2 pscale)^3 of the particle's lattice cell.
+double default_radius_scale() { return 1.2407009817988; }
+
+std::vector<FilterStep> default_filters(double r) {
+  FilterStep dilate;
+  dilate.kind = FilterStep::Kind::kDilate;
+  dilate.distance_m = 1.0 * r;
+  FilterStep smooth;
+  smooth.kind = FilterStep::Kind::kMeanCurvature;
+  smooth.iterations = 2;
+  FilterStep erode = dilate;
+  erode.kind = FilterStep::Kind::kErode;
+  return {dilate, smooth, erode};
+}
+
+namespace {
+
+FilterStep parse_filter(JsonObject& o, double particle_radius_m) {
+  if (!o.has("op")) o.fail("op", "missing (expected dilate, erode, gaussian, mean, median, mean_curvature "
+                                 "or laplacian)");
+  const std::string op = o.choice(
+      "op", "", {"dilate", "erode", "gaussian", "mean", "median", "mean_curvature", "laplacian"});
+  FilterStep s;
+  s.iterations = int(o.integer("iterations", 1, 1, 100));
+  if (op == "dilate" || op == "erode") {
+    s.kind = op == "dilate" ? FilterStep::Kind::kDilate : FilterStep::Kind::kErode;
+    if (!o.has("radii")) o.fail("radii", "missing (expected the offset in particle radii, a number > 0)");
+    s.distance_m = o.positive("radii", 1) * particle_radius_m;
+  } else if (op == "gaussian" || op == "mean" || op == "median") {
+    s.kind = op == "gaussian" ? FilterStep::Kind::kGaussian
+             : op == "mean"   ? FilterStep::Kind::kMean
+                              : FilterStep::Kind::kMedian;
+    s.width_voxels = int(o.integer("width", 1, 1, 8));
+  } else {
+    s.kind = op == "mean_curvature" ? FilterStep::Kind::kMeanCurvature : FilterStep::Kind::kLaplacian;
+  }
+  o.finish();
+  return s;
+}
+
+}  // namespace
+
+SurfaceParams parse_surface_params(const Scene& scene) {
+  SurfaceParams p;
+  const double r = scene.particle_radius;
+  p.level_set.voxel_size_m = 0.5 * r;
+  p.level_set.radius_scale = default_radius_scale();
+  p.level_set.filters = default_filters(r);
+  if (!scene.json.is_object() || !scene.json.contains("surface")) return p;
+
+  JsonObject s(scene.json.at("surface"), "surface", scene.file);
+  p.method = s.choice("method", "spheres", {"spheres"});
+  p.level_set.voxel_size_m = s.positive("voxel_size", p.level_set.voxel_size_m);
+  p.level_set.radius_scale = s.positive("radius_scale", p.level_set.radius_scale);
+  if (p.level_set.radius_scale > 10) s.fail("radius_scale", "expected a value in (0, 10] (sphere radius / pscale)");
+  p.level_set.half_width_voxels = s.positive("half_width", p.level_set.half_width_voxels);
+  if (p.level_set.half_width_voxels < 2 || p.level_set.half_width_voxels > 20)
+    s.fail("half_width", "expected a narrow-band half width in [2, 20] voxels");
+  p.level_set.min_radius_voxels = s.positive("min_radius", p.level_set.min_radius_voxels, true);
+  if (p.level_set.min_radius_voxels > 10) s.fail("min_radius", "expected a value in [0, 10] voxels");
+  p.level_set.velocity = s.boolean("velocity", p.level_set.velocity);
+  if (s.has("filters")) {
+    const nlohmann::json& raw = s.raw("filters");
+    if (!raw.is_array()) s.fail("filters", "expected an array of filter objects, got " + json_type_name(raw));
+    p.level_set.filters.clear();
+    for (std::size_t i = 0; i < raw.size(); ++i) {
+      JsonObject f(raw[i], s.field("filters") + "[" + std::to_string(i) + "]", scene.file);
+      p.level_set.filters.push_back(parse_filter(f, r));
+    }
+  }
+  p.mesh = s.boolean("mesh", p.mesh);
+  p.mesh_adaptivity = s.number("mesh_adaptivity", p.mesh_adaptivity);
+  if (p.mesh_adaptivity < 0 || p.mesh_adaptivity > 1) s.fail("mesh_adaptivity", "expected a number in [0, 1]");
+  s.finish();
+  return p;
+}
+
+}  // namespace vslsph

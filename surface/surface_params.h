@@ -1,0 +1,31 @@
+#pragma once
+// The scene's "surface" section, parsed and checked (the scene loader passes
+// it through unparsed). Every key and default is documented in
+// docs/scene-format.md, section "surface"; keep the two in step.
+
+#include <string>
+
+#include "sim/scene.h"
+#include "surface/level_set.h"
+
+namespace vslsph {
+
+struct SurfaceParams {
+  /// Surface reconstruction method. Only "spheres" (per-particle union of
+  /// spheres + filters, surface/level_set.h) exists; the key keeps the stage
+  /// swappable for anisotropic or Zhu-Bridson kernels later.
+  std::string method = "spheres";
+  LevelSetParams level_set;     ///< voxel size resolved to metres
+  bool mesh = false;            ///< also write mesh/mesh_NNNN.ply
+  double mesh_adaptivity = 0;   ///< volumeToMesh adaptivity in [0, 1]
+};
+
+/// Default sphere radius / pscale and filter list (see docs/scene-format.md).
+double default_radius_scale();
+std::vector<FilterStep> default_filters(double particle_radius_m);
+
+/// Reads scene.json["surface"] (absent: all defaults). Throws InputError
+/// naming the scene file and the field ("surface.filters[1].op: ...").
+SurfaceParams parse_surface_params(const Scene& scene);
+
+}  // namespace vslsph

@@ -1,0 +1,102 @@
+#include "surface/surface_stage.h"
+
+#include <fmt/format.h>
+
+#include <chrono>
+#include <filesystem>
+
+#include "sim/io/particle_frame.h"
+#include "sim/json_reader.h"
+#include "sim/run.h"
+#include "surface/level_set.h"
+
+namespace vslsph {
+namespace fs = std::filesystem;
+
+SurfaceSummary run_surface_stage(const Scene& scene, const SurfaceOptions& opt, Progress* progress) {
+  const auto start = std::chrono::steady_clock::now();
+  if (scene.dimension != 3)
+    throw InputError(scene.file, "dimension",
+                     "the surface stage needs a 3D scene (2D scenes are previewed, not surfaced: "
+                     "use `vslsph preview`)");
+  SurfaceParams params = parse_surface_params(scene);
+  if (opt.voxel_size_m < 0) throw InputError(scene.file, "--voxel", "expected a voxel size > 0 (m)");
+  if (opt.voxel_size_m > 0) params.level_set.voxel_size_m = opt.voxel_size_m;
+  const bool mesh = params.mesh || opt.mesh;
+
+  const int frames = scene.frame_count();
+  const int last = opt.last_frame < 0 ? frames : opt.last_frame;
+  if (last > frames || opt.first_frame < 1 || opt.first_frame > last)
+    throw InputError(scene.file, "--frames",
+                     fmt::format("expected a range within 1-{} (the scene's frames), got {}-{}", frames,
+                                 opt.first_frame, last));
+  const std::string dir = opt.out_dir.empty() ? default_output_dir(scene.name) : opt.out_dir;
+  const std::string part_dir = (fs::path(dir) / "particles").string();
+  const std::string surf_dir = (fs::path(dir) / "surface").string();
+  const std::string mesh_dir = (fs::path(dir) / "mesh").string();
+
+  SurfaceSummary summary;
+  summary.voxel_size_m = params.level_set.voxel_size_m;
+  const double rmin_m = params.level_set.min_radius_voxels * params.level_set.voxel_size_m;
+  int done = 0;
+  for (int frame = opt.first_frame; frame <= last; ++frame, ++done) {
+    if (progress && progress->cancelled()) break;
+    const std::string in = frame_path(part_dir, "particles", frame, "vdb");
+    const std::string vdb = frame_path(surf_dir, "surface", frame, "vdb");
+    const std::string ply = frame_path(mesh_dir, "mesh", frame, "ply");
+    if (!opt.force && fs::exists(vdb) && (!mesh || fs::exists(ply))) {
+      ++summary.frames_skipped;
+      continue;
+    }
+    if (!fs::exists(in)) {
+      if (opt.frames_given)
+        throw std::runtime_error(in + ": no particle frame (run `vslsph simulate " + scene.file +
+                                 "` first, with the same --out)");
+      ++summary.frames_missing;
+      continue;
+    }
+    const auto t0 = std::chrono::steady_clock::now();
+    const ParticleFrame particles = read_particle_frame_vdb(in);
+    if (particles.dimension != 3)
+      throw std::runtime_error(in + ": a " + std::to_string(particles.dimension) +
+                               "D particle frame; the surface stage needs 3D frames");
+    const SurfaceVolume surface = build_surface(particles, params.level_set);
+    surface.write_vdb(vdb, frame, particles.time_s);
+    std::size_t triangles = 0;
+    if (mesh) {
+      const TriangleMesh m = surface.mesh(params.mesh_adaptivity);
+      write_mesh_ply(ply, m);
+      triangles = m.faces.size();
+    }
+    const RasterStats& s = surface.stats();
+    summary.too_small += s.too_small;
+    summary.particles += s.particles;
+    ++summary.frames_written;
+    if (progress) {
+      const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      ProgressInfo info;
+      info.stage = "surface";
+      info.frame = frame;
+      info.first_frame = opt.first_frame;
+      info.last_frame = last;
+      info.fraction = double(done + 1) / double(last - opt.first_frame + 1);
+      info.eta_s = wall * (1 - info.fraction) / info.fraction;
+      info.message = fmt::format(
+          "frame {:4d}  particles {}  sphere radius {:.4f}-{:.4f} m  voxels {}  {:.2f} MB{}  {:.2f} s", frame,
+          s.particles, s.min_sphere_radius_m, s.max_sphere_radius_m, surface.active_voxels(),
+          double(fs::file_size(vdb)) / 1e6, mesh ? fmt::format("  triangles {}", triangles) : "",
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+      if (s.too_small > 0)
+        info.message += fmt::format(
+            "\n  warning: frame {}: {} of {} particles have a sphere radius below {:.4f} m ({} voxels) and "
+            "were NOT rasterised; use a smaller --voxel (now {:g} m) or surface.min_radius",
+            frame, s.too_small, s.particles, rmin_m, params.level_set.min_radius_voxels,
+            params.level_set.voxel_size_m);
+      progress->update(info);
+    }
+  }
+  summary.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return summary;
+}
+
+}  // namespace vslsph

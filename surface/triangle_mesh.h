@@ -1,0 +1,32 @@
+#pragma once
+// Triangle meshes of the fluid surface and their PLY files, the format the
+// render stage reads (through assimp):
+//   binary_little_endian 1.0; element vertex: float x, y, z (metres, Y up);
+//   element face: property list uchar int vertex_indices (triangles,
+//   counter-clockwise seen from outside).
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace vslsph {
+
+struct TriangleMesh {
+  std::vector<std::array<float, 3>> vertices;      ///< m
+  std::vector<std::array<std::int32_t, 3>> faces;  ///< vertex indices, counter-clockwise from outside
+};
+
+/// Writes `mesh` as a binary little-endian PLY, atomically. Throws std::runtime_error.
+void write_mesh_ply(const std::string& path, const TriangleMesh& mesh);
+
+/// Reads a PLY written by write_mesh_ply (binary little-endian, vertex x y z
+/// float first, triangle faces as uchar-count int lists). Throws
+/// std::runtime_error naming the file.
+TriangleMesh read_mesh_ply(const std::string& path);
+
+/// Signed enclosed volume, m^3 (sum of origin tetrahedra; positive for a
+/// closed mesh wound counter-clockwise seen from outside).
+double mesh_signed_volume(const TriangleMesh& mesh);
+
+}  // namespace vslsph

@@ -1,0 +1,80 @@
+// The scene's "surface" section: defaults, overrides, and errors that name file + field.
+#include <gtest/gtest.h>
+
+#include "sim/json_reader.h"
+#include "sim/scene.h"
+#include "surface/surface_params.h"
+
+namespace vslsph {
+namespace {
+
+Scene scene_with(const std::string& surface) {
+  std::string text = R"({"name": "t", "dimension": 3, "particle_radius": 0.02,
+    "domain": {"min": [0, 0, 0], "max": [1, 1, 1]},
+    "fluid": [{"box": {"min": [0, 0, 0], "max": [0.2, 0.2, 0.2]}}], "time": {"end": 0.1})";
+  if (!surface.empty()) text += ", \"surface\": " + surface;
+  return parse_scene(text + "}", "test.json");
+}
+
+std::string error_of(const std::string& surface) {
+  try {
+    parse_surface_params(scene_with(surface));
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+TEST(SurfaceParams, DefaultsFollowTheParticleRadius) {
+  const SurfaceParams p = parse_surface_params(scene_with(""));
+  EXPECT_EQ(p.method, "spheres");
+  EXPECT_DOUBLE_EQ(p.level_set.voxel_size_m, 0.01);  // r / 2
+  EXPECT_DOUBLE_EQ(p.level_set.radius_scale, default_radius_scale());
+  ASSERT_EQ(p.level_set.filters.size(), 3u);
+  EXPECT_EQ(p.level_set.filters[0].kind, FilterStep::Kind::kDilate);
+  EXPECT_DOUBLE_EQ(p.level_set.filters[0].distance_m, 0.02);
+  EXPECT_EQ(p.level_set.filters[2].kind, FilterStep::Kind::kErode);
+  EXPECT_FALSE(p.mesh);
+  EXPECT_TRUE(p.level_set.velocity);
+}
+
+TEST(SurfaceParams, ReadsEveryKey) {
+  const SurfaceParams p = parse_surface_params(scene_with(
+      R"({"voxel_size": 0.004, "radius_scale": 1.5, "half_width": 4, "min_radius": 1.0, "velocity": false,
+          "mesh": true, "mesh_adaptivity": 0.3,
+          "filters": [{"op": "dilate", "radii": 2}, {"op": "gaussian", "width": 2, "iterations": 3},
+                      {"op": "mean_curvature"}, {"op": "erode", "radii": 0.5}]})"));
+  EXPECT_DOUBLE_EQ(p.level_set.voxel_size_m, 0.004);
+  EXPECT_DOUBLE_EQ(p.level_set.radius_scale, 1.5);
+  EXPECT_DOUBLE_EQ(p.level_set.half_width_voxels, 4);
+  EXPECT_DOUBLE_EQ(p.level_set.min_radius_voxels, 1.0);
+  EXPECT_FALSE(p.level_set.velocity);
+  EXPECT_TRUE(p.mesh);
+  EXPECT_DOUBLE_EQ(p.mesh_adaptivity, 0.3);
+  ASSERT_EQ(p.level_set.filters.size(), 4u);
+  EXPECT_DOUBLE_EQ(p.level_set.filters[0].distance_m, 0.04);
+  EXPECT_EQ(p.level_set.filters[1].width_voxels, 2);
+  EXPECT_EQ(p.level_set.filters[1].iterations, 3);
+  EXPECT_EQ(p.level_set.filters[2].kind, FilterStep::Kind::kMeanCurvature);
+  EXPECT_DOUBLE_EQ(p.level_set.filters[3].distance_m, 0.01);
+  EXPECT_TRUE(parse_surface_params(scene_with(R"({"filters": []})")).level_set.filters.empty());
+}
+
+TEST(SurfaceParams, ErrorsNameFileAndField) {
+  EXPECT_NE(error_of(R"({"voxl_size": 0.01})").find("test.json: surface.voxl_size"), std::string::npos)
+      << error_of(R"({"voxl_size": 0.01})");
+  EXPECT_NE(error_of(R"({"voxel_size": -1})").find("surface.voxel_size: expected a number > 0"), std::string::npos);
+  EXPECT_NE(error_of(R"({"filters": [{"op": "dilate", "radii": 1}, {"op": "blur"}]})").find("surface.filters[1].op"),
+            std::string::npos);
+  EXPECT_NE(error_of(R"({"filters": [{"op": "erode"}]})").find("surface.filters[0].radii: missing"),
+            std::string::npos);
+  EXPECT_NE(error_of(R"({"filters": [{"op": "gaussian", "width": 1, "radii": 2}]})").find("surface.filters[0].radii"),
+            std::string::npos);
+  EXPECT_NE(error_of(R"({"filters": {"op": "erode"}})").find("surface.filters: expected an array"), std::string::npos);
+  EXPECT_NE(error_of(R"({"method": "anisotropic"})").find("surface.method"), std::string::npos);
+  EXPECT_NE(error_of(R"({"mesh_adaptivity": 2})").find("surface.mesh_adaptivity"), std::string::npos);
+  EXPECT_NE(error_of(R"([1, 2])").find("surface: expected an object"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace vslsph
