@@ -10,6 +10,7 @@
 #include "render/output_settings.h"
 #include "render/preview/preview_stage.h"
 #include "render/render_stage.h"
+#include "sim/json_reader.h"
 #include "sim/run.h"
 #include "sim/scene.h"
 #include "surface/surface_stage.h"
@@ -44,6 +45,18 @@ int surface_stale_frames(const Scene& scene, const std::string& out, int first, 
     f = g + 1;
   }
   return surfaced;
+}
+
+/// The video of `from` unless it is newer than every one of its frames.
+std::string video_if_stale(const Scene& scene, const std::string& out, const std::string& from, int first, int last,
+                           const render::OutputSettings& o) {
+  const bool preview = from == "preview";
+  const std::string mp4 = video_path(out, scene, preview);
+  std::vector<std::string> frames = {scene.file};
+  for (int f = first; f <= last; ++f)
+    frames.push_back(frame_path(out + (preview ? "/preview" : "/frames"), preview ? "preview" : "frame", f, "png"));
+  if (render::output_up_to_date(mp4, frames)) return mp4 + " (up to date)";
+  return run_video(scene, out, from, first, last, o.fps, o.crf);
 }
 
 }  // namespace
@@ -106,7 +119,7 @@ Command add_run_command(CLI::App& app) {
               ro.height = a->height;
               const render::RenderSummary rs = render::render_frames(scene, ro, progress.get());
               fmt::print(stderr, "\n[run] render: {} frames, {:.1f} s\n", rs.frames_written, rs.wall_s);
-              if (o.video && !a->no_video) videos.push_back(run_video(scene, out, "frames", first, last, o.fps, o.crf));
+              if (o.video && !a->no_video) videos.push_back(video_if_stale(scene, out, "frames", first, last, o));
             }
             if (o.preview) {
               render::PreviewOptions po;
@@ -118,7 +131,7 @@ Command add_run_command(CLI::App& app) {
               po.height = a->height;
               const render::PreviewSummary ps = render::preview_frames(scene, po, progress.get());
               fmt::print(stderr, "\n[run] preview: {} frames, {:.1f} s\n", ps.frames_written, ps.wall_s);
-              if (o.video && !a->no_video) videos.push_back(run_video(scene, out, "preview", first, last, o.fps, o.crf));
+              if (o.video && !a->no_video) videos.push_back(video_if_stale(scene, out, "preview", first, last, o));
             }
             progress.reset();
             for (const std::string& v : videos) fmt::print(stderr, "[run] video: {}\n", v);

@@ -6,3 +6,7 @@ foreach(src ${BENCH_SOURCES})
   target_link_libraries(${name} PRIVATE vslsph_sim benchmark::benchmark)
   target_compile_definitions(${name} PRIVATE VSLSPH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endforeach()
+# Drivers of the other libraries link them too.
+if(TARGET render_bench)
+  target_link_libraries(render_bench PRIVATE vslsph_render)
+endif()

@@ -6,6 +6,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdlib>
+#include <string>
 
 #include "render/camera.h"
 #include "render/integrator.h"
@@ -60,6 +62,8 @@ TEST(GlassSphere, RefractionFlipsTheBackground) {
   const int size = 64;
   const Glass g = make_scene(1.5f, size);
   const Image img = render_image(*g.world, g.s, 1, nullptr);
+  if (const char* dir = std::getenv("VSLSPH_TEST_IMAGES"))
+    write_png(std::string(dir) + "/glass_sphere.png", tone_map(img, 1.0f, ToneMap::kClamp));
   const Camera cam(g.s.camera, size, size);
   // Inside the ball's silhouette, 0.3 R above and below its centre (in the plane z = 0.3 facing the camera).
   const Vec3f up_in(0, 0.5f + 0.15f, 0.45f), down_in(0, 0.5f - 0.15f, 0.45f);

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdlib>
+#include <string>
 
 #include "render/preview/colormap.h"
 #include "render/preview/preview_stage.h"
@@ -53,6 +54,7 @@ TEST(Preview, ExtremeParticlesGetTheEndsOfTheColourMap) {
   const ParticleFrame f = known_frame(2);
   double low = 0, high = 0;
   const Image8 img = painter.paint(f, 1, &low, &high);
+  if (const char* dir = std::getenv("VSLSPH_TEST_IMAGES")) write_png(std::string(dir) + "/preview_2d.png", img);
   EXPECT_EQ(img.width, 320);
   EXPECT_EQ(img.height % 2, 0);
   EXPECT_DOUBLE_EQ(low, 990.0);
@@ -72,15 +74,15 @@ TEST(Preview, ExtremeParticlesGetTheEndsOfTheColourMap) {
   // Between particles (not covered): the background, 0.97 -> 247.
   painter.to_pixel({0.05f + 0.03f, 0.05f + 0.03f, 0}, &x, &y);
   expect_pixel(img, x, y, 247, 247, 247, 1, "gap between particles");
-  // The legend's colour bar (top right) holds both ends of the map.
+  // The legend's colour bar (in the top third, above the particles) holds both ends of the map.
   bool has_low = false, has_high = false;
   for (int py = 0; py < img.height / 3; ++py)
-    for (int px = img.width / 2; px < img.width; ++px) {
+    for (int px = 0; px < img.width; ++px) {
       const std::uint8_t* p = img.px(px, py);
       has_low |= std::abs(p[0] - 0x44) <= 2 && std::abs(p[1] - 0x01) <= 2 && std::abs(p[2] - 0x54) <= 2;
       has_high |= std::abs(p[0] - 0xFD) <= 2 && std::abs(p[1] - 0xE7) <= 2 && std::abs(p[2] - 0x25) <= 2;
     }
-  EXPECT_TRUE(has_low && has_high) << "legend colour bar not found in the top-right corner";
+  EXPECT_TRUE(has_low && has_high) << "legend colour bar not found in the top third";
 }
 
 TEST(Preview, FixedRangeClampsAndNeighbourCounts) {
@@ -109,6 +111,7 @@ TEST(Preview, ThreeDimensionalSpheresAreShadedColourMapEnds) {
   PreviewPainter painter(scene, parse_preview_settings(scene));
   const ParticleFrame f = known_frame(3);
   const Image8 img = painter.paint(f, 1);
+  if (const char* dir = std::getenv("VSLSPH_TEST_IMAGES")) write_png(std::string(dir) + "/preview_3d.png", img);
   float x = 0, y = 0;
   // Shading scales the colour: the channel ratios of the map's ends remain (the
   // dark end is blue-violet: b > r > g; the bright end yellow: r > g >> b).

@@ -5,8 +5,12 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
 
 #include "render/camera.h"
+#include "render/image.h"
 #include "render/integrator.h"
 #include "render/world_builder.h"
 
@@ -24,7 +28,7 @@ float hit_sphere(const Vec3f& o, const Vec3f& d, const Vec3f& c, float r) {
   return t > 1e-6f ? t : (-b + std::sqrt(disc) > 1e-6f ? -b + std::sqrt(disc) : -1);
 }
 
-struct Setup {
+struct SphereScene {
   RenderSettings s;
   Vec3f center{0, 0.5f, 0};
   float radius = 0.5f;
@@ -33,8 +37,8 @@ struct Setup {
   float irradiance = 2;
 };
 
-Setup make_setup(int size, int spp) {
-  Setup u;
+SphereScene make_setup(int size, int spp) {
+  SphereScene u;
   u.s.width = u.s.height = size;
   u.s.spp = spp;
   u.s.camera.position = Vec3f(0, 10, 0);
@@ -51,7 +55,7 @@ Setup make_setup(int size, int spp) {
   return u;
 }
 
-std::unique_ptr<RenderWorld> make_world(const Setup& u) {
+std::unique_ptr<RenderWorld> make_world(const SphereScene& u) {
   // The sphere as an "obstacle" with its own diffuse colour.
   RenderSettings s = u.s;
   ObstacleLook look;
@@ -63,10 +67,15 @@ std::unique_ptr<RenderWorld> make_world(const Setup& u) {
   return build_world(s, TriangleMesh(), a);
 }
 
+/// Writes the image as a PNG when VSLSPH_TEST_IMAGES names a folder (to look at it).
+void maybe_save(const Image& img, const std::string& name, float exposure) {
+  if (const char* dir = std::getenv("VSLSPH_TEST_IMAGES")) write_png(std::string(dir) + "/" + name, tone_map(img, exposure, ToneMap::kClamp));
+}
+
 enum Kind { kSphere, kLit, kShadow };
 
 /// The analytic radiance (red channel, W/(m^2 sr)) and kind at pixel coordinates.
-float expected_radiance(const Setup& u, const Camera& cam, float x, float y, Kind* kind) {
+float expected_radiance(const SphereScene& u, const Camera& cam, float x, float y, Kind* kind) {
   const Vec3f o = cam.position(), d = cam.direction(x, y);
   const Vec3f sun = u.s.sun.direction;
   const float ts = hit_sphere(o, d, u.center, u.radius);
@@ -84,13 +93,13 @@ float expected_radiance(const Setup& u, const Camera& cam, float x, float y, Kin
 
 TEST(ReferenceScene, SphereOnPlaneMatchesGeometry) {
   const int size = 96;
-  const Setup u = make_setup(size, 16);
+  const SphereScene u = make_setup(size, 16);
   const auto world = make_world(u);
   RenderStats stats;
   const Image img = render_image(*world, u.s, 1, &stats);  // sun only
   // The same view under a uniform sky and no sun: every sphere pixel is red,
   // its unlit half too (coverage), the ground grey.
-  Setup sky_lit = u;
+  SphereScene sky_lit = u;
   sky_lit.s.sun.irradiance = Rgb::Zero();
   sky_lit.s.sky.zenith = sky_lit.s.sky.horizon = Rgb::Ones();
   const Image ids = render_image(*world, sky_lit.s, 1, nullptr);
@@ -127,6 +136,11 @@ TEST(ReferenceScene, SphereOnPlaneMatchesGeometry) {
       got_shadow_x += is_shadow * (x + 0.5);
       got_shadow_y += is_shadow * (y + 0.5);
     }
+  maybe_save(img, "sphere_on_plane_sun.png", 1.5f);
+  maybe_save(ids, "sphere_on_plane_sky.png", 1.0f);
+  std::printf("mean %.4f / %.4f, sphere %.0f / %.1f px, shadow %.0f / %.1f px at (%.2f, %.2f) / (%.2f, %.2f)\n",
+              got_sum / (size * size), expected_sum / (size * size), got_sphere, sphere_px, got_shadow, shadow_px,
+              got_shadow_x / got_shadow, got_shadow_y / got_shadow, shadow_x / shadow_px, shadow_y / shadow_px);
   // Mean radiance of the red channel within 1.5 %.
   EXPECT_NEAR(got_sum / expected_sum, 1.0, 0.015) << "mean " << got_sum / (size * size) << " vs expected "
                                                    << expected_sum / (size * size);
@@ -148,12 +162,13 @@ TEST(ReferenceScene, SkyDomeOcclusionMatchesFormFactor) {
   // F = R^3 / (x^2 + R^2)^(3/2) the form factor from a ground point at
   // horizontal distance x from the contact point to the sphere resting on it.
   const int size = 64;
-  Setup u = make_setup(size, 64);
+  SphereScene u = make_setup(size, 64);
   u.s.sun.irradiance = Rgb::Zero();
   u.s.sky.zenith = u.s.sky.horizon = Rgb::Ones();
   const auto world = make_world(u);
   const Image img = render_image(*world, u.s, 1, nullptr);
   const Camera cam(u.s.camera, size, size);
+  maybe_save(img, "sphere_on_plane_ao.png", 1.0f);
   // Average over rings of ground pixels at distance bins from the contact point.
   const float edges[] = {0.55f, 0.7f, 0.9f, 1.2f};
   for (int b = 0; b + 1 < 4; ++b) {
@@ -172,13 +187,14 @@ TEST(ReferenceScene, SkyDomeOcclusionMatchesFormFactor) {
         ++n;
       }
     ASSERT_GT(n, 20);
+    std::printf("ring %.2f-%.2f m: %d px, rendered %.4f, form factor %.4f\n", edges[b], edges[b + 1], n, got / n, want / n);
     EXPECT_NEAR(got / want, 1.0, 0.03) << "ring " << edges[b] << "-" << edges[b + 1] << " m: " << got / n << " vs "
                                        << want / n;
   }
 }
 
 TEST(ReferenceScene, SameSeedSameImageOtherSeedOtherNoise) {
-  Setup u = make_setup(24, 4);
+  SphereScene u = make_setup(24, 4);
   u.s.sky.zenith = u.s.sky.horizon = Rgb::Ones();
   const auto world = make_world(u);
   const Image a = render_image(*world, u.s, 3, nullptr);
