@@ -105,6 +105,37 @@ StepReport Simulation<D>::step(Real dt_limit_s) {
     }
   }
 
+  // Domain walls: one layer of boundary particles stops a dense flow, but a
+  // lone particle has no pressure (p = max(p, 0)), hence no wall force, and a
+  // fast one crosses the layer in one step. Such a particle is put back on the
+  // wall face (the domain box) with its outward velocity removed, so that no
+  // fluid leaves a walled domain (measured before: 97 of 5476 particles lost
+  // through the walls of the 2D dam break by 2 s).
+  if (scene_.domain_walls) {
+    const Vec<D> lo = to_vec<D>(scene_.domain.min), hi = to_vec<D>(scene_.domain.max);
+    long corrected = 0;
+    const std::ptrdiff_t count = std::ptrdiff_t(w.fluid.size());
+#pragma omp parallel for reduction(+ : corrected) schedule(static)
+    for (std::ptrdiff_t i = 0; i < count; ++i) {
+      Vec<D>& x = w.fluid.x[i];
+      Vec<D>& v = w.fluid.v[i];
+      bool moved = false;
+      for (int d = 0; d < D; ++d) {
+        if (x[d] < lo[d]) {
+          x[d] = lo[d];
+          v[d] = std::max(v[d], Real(0));
+          moved = true;
+        } else if (x[d] > hi[d]) {
+          x[d] = hi[d];
+          v[d] = std::min(v[d], Real(0));
+          moved = true;
+        }
+      }
+      corrected += moved;
+    }
+    wall_corrections_ += corrected;
+  }
+
   // Particles outside the domain box have left the simulation: remove them.
   // Non-finite state means the solver diverged: stop with the particle named.
   const std::size_t n = w.fluid.size();

@@ -57,6 +57,8 @@ class Simulation {
   std::size_t emitted() const;
   /// Particle moves of the mesh collision safety net so far (ObstacleSet::constrain).
   long obstacle_corrections() const { return obstacle_corrections_; }
+  /// Particles put back on a domain wall face so far (walled domains only).
+  long wall_corrections() const { return wall_corrections_; }
 
   /// One solver step of at most dt_limit_s; then removes particles that left
   /// the domain and checks for non-finite state (throws std::runtime_error).
@@ -83,6 +85,7 @@ class Simulation {
   std::unique_ptr<ObstacleSet> obstacles_;  ///< 3D scenes with mesh obstacles
   VecArray<D> x_before_;                    ///< positions before the step (safety net)
   long obstacle_corrections_ = 0;
+  long wall_corrections_ = 0;
 };
 
 /// Counts and estimates that `vslsph check` prints, without simulating.
