@@ -173,24 +173,69 @@ TEST(ObstacleSim, RuinsTinyKeepsFluidOutOfTheRuins) {
   EXPECT_EQ(r.inside_max, 0);
 }
 
+// A gentle pour into the open tank assets/tank/tank.obj: 270 particles leave a
+// nozzle 17 cm above the tank's floor, inside it, at 0.5 m/s, and land at about
+// 1.9 m/s (the highest splash measured reaches y = 0.42 m, below the rim at 0.5 m).
+// The tank must hold all of it at every step, the water must end up lying on
+// the floor, and its mechanical energy may never exceed what the emitter
+// supplied. (A pour from 0.9 m at 2 m/s, as this scene had before, lands at
+// 4.6 m/s on an almost empty floor: the sheet runs up the walls and over the
+// rim (44 of 270 particles rose above it again after landing, 20 left the
+// domain by 2 s). That is the physics of that pour, not an energy leak: the
+// mechanical energy never exceeded the supplied energy, and halving the step
+// changed nothing.)
 TEST(ObstacleSim, PouringTankTinyFillsTheTank) {
   const Scene scene = load_scene(scene_path("pouring_tank_tiny.json"));
   Simulation<3> sim(scene);
   const ObstacleSet obstacles(scene.obstacles);
-  long inside_max = 0;
+  const double g = -scene.gravity[1];
+  // The tank's cavity: |x|, |z| < 0.27 m, between its 3 cm floor and its rim at 0.5 m.
+  auto in_cavity = [](const Vec3& x) {
+    return std::abs(x[0]) < 0.27 && std::abs(x[2]) < 0.27 && x[1] > 0.03 && x[1] < 0.5;
+  };
+  long inside_max = 0, outside_cavity_max = 0;
+  double supplied = 0, excess_max = -1e30;  // J: emitted kinetic + potential energy; max of E - supplied
+  Index seen = 0;                            // emitted ids grow: ids >= seen are new
   while (sim.world().time_s < scene.time.end_s) {
     sim.step(scene.time.end_s - sim.world().time_s);
-    long inside = 0;
-    for (const Vec3& x : sim.world().fluid.x) inside += !obstacles.fluid_region(x);
+    const auto& f = sim.world().fluid;
+    long inside = 0, outside_cavity = 0;
+    double energy = 0;
+    Index next_seen = seen;
+    for (std::size_t i = 0; i < f.size(); ++i) {
+      inside += !obstacles.fluid_region(f.x[i]);
+      outside_cavity += !in_cavity(f.x[i]);
+      const double e = f.mass[i] * (0.5 * f.v[i].squaredNorm() + g * f.x[i][1]);
+      energy += e;
+      if (f.id[i] >= seen) {
+        supplied += e;
+        next_seen = std::max(next_seen, f.id[i] + 1);
+      }
+    }
+    seen = next_seen;
     inside_max = std::max(inside_max, inside);
+    outside_cavity_max = std::max(outside_cavity_max, outside_cavity);
+    excess_max = std::max(excess_max, energy - supplied);
   }
-  EXPECT_EQ(inside_max, 0);
+  const auto& f = sim.world().fluid;
+  EXPECT_EQ(inside_max, 0) << "fluid particles inside the tank's walls";
   EXPECT_EQ(sim.emitted(), 270u);
-  // The water ends up in the tank's cavity (|x|, |z| < 0.27 m, above its 3 cm floor).
-  std::size_t in_cavity = 0;
-  for (const Vec3& x : sim.world().fluid.x)
-    in_cavity += std::abs(x[0]) < 0.27 && std::abs(x[2]) < 0.27 && x[1] > 0.03 && x[1] < 0.5;
-  EXPECT_GE(in_cavity, std::size_t(0.95 * 270)) << "of " << sim.world().fluid.size();
+  EXPECT_EQ(sim.removed(), 0) << "particles left the domain";
+  EXPECT_EQ(f.size(), 270u);
+  EXPECT_EQ(outside_cavity_max, 0) << "water splashed out of the tank's cavity";
+  // No energy injection (by the emitter, the mesh boundary or its safety net):
+  // the water's kinetic + potential energy stays below what the emitter gave it
+  // (36 J), up to the small elastic energy a weakly compressible fluid stores
+  // (measured: never above it here; 0.045 J above it with c = 40 m/s).
+  EXPECT_LT(excess_max, 0.01 * supplied) << "supplied " << supplied << " J";
+  // The water lies on the floor: 270 particles make 1.5 lattice layers on the
+  // 0.54 m x 0.54 m floor (about 182 at one spacing above it, y = 0.07 m, and
+  // 88 at y = 0.11 m), centre of mass 0.083 m. It still sloshes at the end (this
+  // coarse, nearly inviscid film keeps about 5 J of kinetic energy for seconds;
+  // measured 0.085 m), so it must be within one spacing of that, not at rest.
+  double y_sum = 0;
+  for (const Vec3& x : f.x) y_sum += x[1];
+  EXPECT_LT(y_sum / double(f.size()), 0.083 + scene.spacing());
 }
 
 }  // namespace
