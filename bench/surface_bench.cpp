@@ -1,0 +1,93 @@
+// Surface stage throughput: one particle frame -> rasterise (ParticlesToLevelSet,
+// per-particle radius) + the scene's default filters + write the VDB, at voxel
+// = particle radius and at half of it.
+//
+// The frame is VSLSPH_BENCH_FRAME (a particles_NNNN.vdb of the simulate stage,
+// e.g. out/dam_break_3d/particles/particles_0005.vdb) with the surface section
+// of VSLSPH_BENCH_SCENE (default scenes/dam_break_3d.json); without a frame it
+// is the scene's initial state (the resting column, 131328 particles).
+// Counters: particles, too_small, active voxels, VDB file bytes, and the
+// rasterise / filter / write split in ms.
+#include <benchmark/benchmark.h>
+
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <string>
+
+#include "sim/io/particle_frame.h"
+#include "sim/scene.h"
+#include "sim/simulation.h"
+#include "surface/level_set.h"
+#include "surface/surface_params.h"
+
+namespace {
+
+using namespace vslsph;
+
+const Scene& bench_scene() {
+  static const Scene scene = [] {
+    const char* path = std::getenv("VSLSPH_BENCH_SCENE");
+    return load_scene(path ? path : std::string(VSLSPH_SOURCE_DIR) + "/scenes/dam_break_3d.json");
+  }();
+  return scene;
+}
+
+const ParticleFrame& bench_frame() {
+  static const ParticleFrame frame = [] {
+    if (const char* path = std::getenv("VSLSPH_BENCH_FRAME")) return read_particle_frame_vdb(path);
+    const Simulation<3> sim(bench_scene());
+    const auto& f = sim.world().fluid;
+    ParticleFrame out;
+    for (std::size_t i = 0; i < f.size(); ++i) {
+      out.position.push_back({float(f.x[i][0]), float(f.x[i][1]), float(f.x[i][2])});
+      out.velocity.push_back({float(f.v[i][0]), float(f.v[i][1]), float(f.v[i][2])});
+      out.pscale.push_back(float(sim.world().particle_radius * f.h[i] / f.h0[i]));
+      out.h.push_back(float(f.h[i]));
+      out.density.push_back(float(f.rho[i]));
+      out.neighbors.push_back(0);
+      out.id.push_back(f.id[i]);
+    }
+    return out;
+  }();
+  return frame;
+}
+
+/// state.range(0): voxel size as a per-mille of the particle radius.
+void BM_SurfaceFrame(benchmark::State& state) {
+  const Scene& scene = bench_scene();
+  const ParticleFrame& frame = bench_frame();
+  LevelSetParams params = parse_surface_params(scene).level_set;
+  params.voxel_size_m = scene.particle_radius * double(state.range(0)) / 1000.0;
+  const std::string path =
+      (std::filesystem::temp_directory_path() / ("vslsph_surface_bench_" + std::to_string(state.range(0)) + ".vdb"))
+          .string();
+  double raster_s = 0, filter_s = 0, write_s = 0;
+  std::size_t voxels = 0, too_small = 0;
+  for (auto _ : state) {
+    const SurfaceVolume volume = build_surface(frame, params);
+    const auto t0 = std::chrono::steady_clock::now();
+    volume.write_vdb(path, 1, frame.time_s);
+    write_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    raster_s += volume.stats().rasterise_s;
+    filter_s += volume.stats().filter_s;
+    voxels = volume.active_voxels();
+    too_small = volume.stats().too_small;
+  }
+  const double n = double(state.iterations());
+  state.counters["particles"] = double(frame.size());
+  state.counters["voxel_mm"] = 1e3 * params.voxel_size_m;
+  state.counters["too_small"] = double(too_small);
+  state.counters["active_voxels"] = double(voxels);
+  state.counters["vdb_bytes"] = double(std::filesystem::file_size(path));
+  state.counters["rasterise_ms"] = 1e3 * raster_s / n;
+  state.counters["filter_ms"] = 1e3 * filter_s / n;
+  state.counters["write_ms"] = 1e3 * write_s / n;
+  std::filesystem::remove(path);
+}
+BENCHMARK(BM_SurfaceFrame)->Arg(1000)->Arg(500)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
+
+}  // namespace
+
+BENCHMARK_MAIN();
