@@ -63,6 +63,7 @@ Vslsph<D>::Vslsph(JsonObject& params, const Scene& scene) : eos_(EquationOfState
   const std::string rule = params.choice("h_update", "reference", {"reference", "recurrence", "incremental"});
   parse_h_update_rule(rule, &rule_);
   predicted_density_ = params.choice("h_density", "predicted", {"predicted", "last"}) == "predicted";
+  eq17_force_ = params.choice("pressure_force", "symmetric", {"symmetric", "eq17"}) == "eq17";
   bounds_.min_factor = params.positive("h_min_factor", bounds_.min_factor);
   if (bounds_.min_factor > 1) params.fail("h_min_factor", "expected a number in (0, 1] (a multiple of the initial h)");
   bounds_.max_factor = params.positive("h_max_factor", bounds_.max_factor);
@@ -135,7 +136,8 @@ StepReport Vslsph<D>::step(World<D>& w, Real dt_limit_s) {
 #pragma omp parallel for schedule(static)
   for (std::ptrdiff_t i = 0; i < n; ++i) f.p[i] = eos_.pressure(f.rho[i]);
   compute_nonpressure_acceleration(w);
-  add_eq17_pressure_acceleration(w);
+  if (eq17_force_) add_eq17_pressure_acceleration(w);
+  else add_pressure_acceleration(w);
   StepReport report;
   report.dt_s = cfl_time_step(w, eos_.speed_of_sound, dt_limit_s);
   if (predicted_density_) predict_density(w, report.dt_s);

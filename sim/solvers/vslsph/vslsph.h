@@ -7,10 +7,17 @@
 //   2. neighbours with |x_i - x_j| < max(h_i, h_j);
 //   3. density with the averaged kernel (Eq. 2 with W_ij of Eq. 17);
 //   4. pressure from the equation of state, P = k (rho/rho0 - 1) by default,
-//      and the symmetric pressure force of Eq. 17,
-//        f_i = -V_i sum_j V_j (P_i + P_j) gradW_ij,  V = m / rho,
-//      gradW_ij the average of gradW(x_ij, h_i) and gradW(x_ij, h_j), so
-//      f_ij = -f_ji exactly; walls: Akinci's term -m_i rho0 sum_b V_b P_i/rho_i^2 gradW_ib;
+//      and a pair-symmetric pressure force with the averaged kernel gradient
+//      gradW_ij = (gradW(x_ij, h_i) + gradW(x_ij, h_j)) / 2 of Eq. 17, so that
+//      f_ij = -f_ji exactly. Two prefactors ("pressure_force"):
+//        "symmetric" (default)  f_i = -m_i sum_j m_j (P_i/rho_i^2 + P_j/rho_j^2) gradW_ij
+//        "eq17"                 f_i = -V_i sum_j V_j (P_i + P_j) gradW_ij,  V = m / rho
+//      Eq. 17's V_i V_j (P_i + P_j) gives a splash particle (rho_i << rho_j) an
+//      acceleration rho_j / rho_i times the symmetric form's next to pressurised
+//      fluid, and growing h lowers rho_i further (the self term): measured on the
+//      2D dam break (r = 1 cm) kinetic energy at 1.96 s of 2392 J/m with "eq17"
+//      against 761 with "symmetric" and 594 for WCSPH (docs/solvers.md).
+//      Walls: Akinci's term -m_i rho0 sum_b V_b P_i/rho_i^2 gradW_ib;
 //   5. non-pressure forces of the scene's effects, CFL step, symplectic Euler.
 //
 // Eq. 18 (viscosity mu V_i sum_j V_j (v_j - v_i) lap W_ij) is not applied by
@@ -34,6 +41,7 @@
 //                   0.44 d(ln h) at 4 r), part of the pressure then lags the motion, which pumps
 //                   energy into every acoustic oscillation: measured, a resting 2D tank blows up
 //                   within 0.2 s whenever h may fall below h0 (docs/solvers.md).
+//   pressure_force  "symmetric" (default) | "eq17": the prefactor of the pair pressure force (step 4)
 //   h_min_factor    lower bound of h / h0, default 1.0 (in (0, 1]; see h_update.h for why)
 //   h_max_factor    upper bound of h / h0, default 1.5 (>= 1)
 
@@ -92,6 +100,7 @@ class Vslsph final : public Solver<D> {
   HUpdateRule rule_ = HUpdateRule::kReference;
   HBounds bounds_;
   bool predicted_density_ = true;
+  bool eq17_force_ = false;  ///< "pressure_force": "eq17"; otherwise the symmetric p/rho^2 form
   /// rho_h_ = rho_i + dt Drho_i/Dt with the new velocities (h_density "predicted").
   void predict_density(World<D>& world, Real dt);
 
