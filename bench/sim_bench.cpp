@@ -1,6 +1,8 @@
 // Neighbour search and one WCSPH step on the paper's 3D dam break (131328
 // fluid particles, support 4 r). Run: build/bench/sim_bench [--benchmark_filter=...]
-// Counters: particles, neighbours per particle, ns per particle.
+// Counters: particles, neighbours per particle, ns per particle (the time per
+// iteration divided by the particle count), for the step also the share of
+// steps that rebuilt the candidate lists and the neighbour-search ms per step.
 #include <benchmark/benchmark.h>
 
 #include "sim/scene.h"
@@ -30,17 +32,51 @@ void set_counters(benchmark::State& state, const World<3>& w) {
       benchmark::Counter(n * 1e-9, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
 
-void BM_NeighborSearch3D(benchmark::State& state) {
+// A full grid search (cell grid + candidate lists with the skin + the exact
+// lists filtered from them): what a step pays when particles moved past the skin.
+void BM_NeighborSearch3DRebuild(benchmark::State& state) {
   World<3>& w = dam_break_3d().world();
+  for (auto _ : state) {
+    ++w.storage_generation;  // invalidates the candidate lists
+    update_neighbors(w);
+  }
+  set_counters(state, w);
+}
+BENCHMARK(BM_NeighborSearch3DRebuild)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+
+// Exact lists straight from the grid (no skin): what a step of a fast flow pays.
+void BM_NeighborSearch3DExact(benchmark::State& state) {
+  World<3>& w = dam_break_3d().world();
+  const Real skin_fraction = w.skin_fraction;
+  w.skin_fraction = 0;
+  for (auto _ : state) {
+    ++w.storage_generation;
+    update_neighbors(w);
+  }
+  w.skin_fraction = skin_fraction;
+  set_counters(state, w);
+}
+BENCHMARK(BM_NeighborSearch3DExact)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+
+// Only the exact lists filtered from still-valid candidate lists: what a step
+// pays while every particle stays within the skin.
+void BM_NeighborSearch3DFilter(benchmark::State& state) {
+  World<3>& w = dam_break_3d().world();
+  update_neighbors(w);
   for (auto _ : state) update_neighbors(w);
   set_counters(state, w);
 }
-BENCHMARK(BM_NeighborSearch3D)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+BENCHMARK(BM_NeighborSearch3DFilter)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 
 void BM_WcsphStep3D(benchmark::State& state) {
   Simulation<3>& sim = dam_break_3d();
+  const std::uint64_t rebuilds_before = sim.world().neighbor_rebuilds;
+  const double ns_before = sim.world().neighbor_search_s;
   for (auto _ : state) sim.step(1.0);
   set_counters(state, sim.world());
+  const double steps = double(state.iterations());
+  state.counters["rebuild_share"] = double(sim.world().neighbor_rebuilds - rebuilds_before) / steps;
+  state.counters["ns_ms_per_step"] = 1e3 * (sim.world().neighbor_search_s - ns_before) / steps;
 }
 BENCHMARK(BM_WcsphStep3D)->Unit(benchmark::kMillisecond)->MinTime(3.0);
 

@@ -12,30 +12,50 @@ void update_neighbors(World<D>& w) {
   const FluidParticles<D>& f = w.fluid;
   auto& c = w.candidates;
   const std::ptrdiff_t n = std::ptrdiff_t(f.size());
-  bool valid = c.generation == w.storage_generation && c.x_ref.size() == f.size();
-  if (valid) {
+  // motion: 2 max|x - x_ref| + max(h - h_ref) since the lists were built, m
+  // (a pair's distance minus its reach cannot have shrunk by more).
+  const bool same_storage = c.generation == w.storage_generation && c.x_ref.size() == f.size();
+  Real motion = 0;
+  if (same_storage) {
     Real disp2 = 0, dh = 0;
 #pragma omp parallel for reduction(max : disp2, dh) schedule(static)
     for (std::ptrdiff_t i = 0; i < n; ++i) {
       disp2 = std::max(disp2, (f.x[i] - c.x_ref[i]).squaredNorm());
       dh = std::max(dh, f.h[i] - c.h_ref[i]);
     }
-    valid = 2 * std::sqrt(disp2) + dh < c.skin;
+    motion = 2 * std::sqrt(disp2) + dh;
   }
-  if (!valid) {
+  if (same_storage && c.skin > 0 && motion < c.skin) {
+    ++c.uses;
+    w.search.filter(c.fluid, f.x, f.h, f.x, f.h, &w.fluid_neighbors);
+    w.search.filter(c.boundary, f.x, f.h, w.boundary.x, w.boundary.h, &w.boundary_neighbors);
+  } else {
+    // A skin costs a wider search and a filter pass every step; it pays only
+    // when the lists then serve several steps. Measured on the 3D dam break:
+    // a build with the skin 0.15 h costs 2.3 times an exact search, a filter
+    // 0.6 times. So the skin is used unless the particles moved, per step
+    // since the last build, more than a quarter of it (lists lasting < 4 steps).
     Real h_max = 0;
     for (Real h : f.h) h_max = std::max(h_max, h);
-    c.skin = w.skin_fraction * h_max;
+    Real skin = w.skin_fraction * h_max;
+    if (same_storage && c.uses > 0 && motion / Real(c.uses) > skin / 4) skin = 0;
     w.fluid_grid.build(f.x, f.h);
-    w.search.find(f.x, f.h, w.fluid_grid, true, &c.fluid, c.skin);
-    w.search.find(f.x, f.h, w.boundary_grid, false, &c.boundary, c.skin);
+    if (skin > 0) {
+      w.search.find(f.x, f.h, w.fluid_grid, true, &c.fluid, skin);
+      w.search.find(f.x, f.h, w.boundary_grid, false, &c.boundary, skin);
+      w.search.filter(c.fluid, f.x, f.h, f.x, f.h, &w.fluid_neighbors);
+      w.search.filter(c.boundary, f.x, f.h, w.boundary.x, w.boundary.h, &w.boundary_neighbors);
+    } else {
+      w.search.find(f.x, f.h, w.fluid_grid, true, &w.fluid_neighbors);
+      w.search.find(f.x, f.h, w.boundary_grid, false, &w.boundary_neighbors);
+    }
+    c.skin = skin;
     c.x_ref = f.x;
     c.h_ref = f.h;
     c.generation = w.storage_generation;
+    c.uses = 1;
     ++w.neighbor_rebuilds;
   }
-  w.search.filter(c.fluid, f.x, f.h, f.x, f.h, &w.fluid_neighbors);
-  w.search.filter(c.boundary, f.x, f.h, w.boundary.x, w.boundary.h, &w.boundary_neighbors);
   w.neighbor_search_s += std::chrono::duration<Real>(std::chrono::steady_clock::now() - start).count();
 }
 

@@ -63,11 +63,14 @@ struct World {
   /// were built. Each step's exact lists are filtered from them; they are
   /// rebuilt by a grid search only when a pair could have crossed the skin
   /// (2 max|x - x_ref| + max(h - h_ref) >= skin) or the storage changed.
+  /// Fast flows (lists that would last under 4 steps) get exact lists each
+  /// step instead (skin 0), see update_neighbors.
   struct Candidates {
     NeighborLists fluid, boundary;
     VecArray<D> x_ref;
     std::vector<Real> h_ref;
-    Real skin = 0;  ///< m
+    Real skin = 0;  ///< m; 0: no candidates, the exact lists were built directly
+    std::uint64_t uses = 0;  ///< steps served since the build, the build's own included
     std::uint64_t generation = ~std::uint64_t(0);
   } candidates;
   Real skin_fraction = Real(0.15);        ///< skin = skin_fraction * max h at a rebuild
