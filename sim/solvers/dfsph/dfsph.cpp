@@ -85,7 +85,7 @@ int Dfsph<D>::solve(World<D>& w, Real dt, bool divergence, std::vector<Real>* wa
   // would push it apart again every step, since the clamped solver never pulls back.
   if (warm_start_ && warm->size() == n) {
 #pragma omp parallel for schedule(static)
-    for (std::ptrdiff_t i = 0; i < sn; ++i) total[i] = source_[i] > 0 ? (*warm)[i] * warm_scale / f.rho[i] : Real(0);
+    for (std::ptrdiff_t i = 0; i < sn; ++i) total[i] = source_[i] > 0 ? warm_fraction_ * (*warm)[i] * warm_scale / f.rho[i] : Real(0);
     correct(total);
     compute_source(w, dt, divergence);
   }

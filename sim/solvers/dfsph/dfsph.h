@@ -18,8 +18,9 @@
 // push apart; the free surface has no deficit error), and a particle with fewer than 20 (3D) / 7 (2D)
 // neighbours takes no part in the divergence solve. With warm_start, both solvers start from the sum of
 // the last step's kappas (Bender & Koschier 2017, Sec. 4.4), stored dt-free (kappa dt^2, kappa^v dt) and
-// kept with the particles (re-sorting, removal, checkpoints). Off by default: in a resting 2D tank it
-// pumped energy in (kinetic energy 0.3-2.2 J/m over 3 s, against 0.001 J/m without; docs/solvers.md).
+// kept with the particles (re-sorting, removal, checkpoints), half of it re-applied (SPlisHSPlasH's
+// factor 0.5). Off by default: in a resting 2D tank it kept the water moving (largest speed 0.14 m/s
+// after 2 s; with the whole kappa sum kinetic energy grew to 2.2 J/m; docs/solvers.md).
 //
 // Scene parameters ("solver": {"method": "dfsph", ...}):
 //   max_error_percent               density target, % of rho0, default 0.1 (docs/solvers.md)
@@ -61,6 +62,7 @@ class Dfsph final : public Solver<D> {
 
   IterationControl density_, divergence_;
   bool divergence_solver_ = true, warm_start_ = false;
+  Real warm_fraction_ = Real(0.5);  ///< share of the last kappa a warm start re-applies
   Real last_density_error_ = 0;
   int last_density_iterations_ = 0, last_divergence_iterations_ = 0;
   // Persistent, per particle in storage order: warm starts kappa dt^2 (m^2)
