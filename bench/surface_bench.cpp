@@ -54,14 +54,19 @@ const ParticleFrame& bench_frame() {
   return frame;
 }
 
-/// state.range(0): voxel size as a per-mille of the particle radius.
+/// state.range(0): voxel size as a per-mille of the particle radius;
+/// state.range(1): OpenVDB's Rmin in hundredths of a voxel (0: the scene's).
+/// At voxel = r the default spheres (1.24 r) are under the default Rmin of
+/// 1.5 voxels and are skipped (counted in too_small), hence the Rmin 1.0 run.
 void BM_SurfaceFrame(benchmark::State& state) {
   const Scene& scene = bench_scene();
   const ParticleFrame& frame = bench_frame();
   LevelSetParams params = parse_surface_params(scene).level_set;
   params.voxel_size_m = scene.particle_radius * double(state.range(0)) / 1000.0;
+  if (state.range(1) > 0) params.min_radius_voxels = double(state.range(1)) / 100.0;
   const std::string path =
-      (std::filesystem::temp_directory_path() / ("vslsph_surface_bench_" + std::to_string(state.range(0)) + ".vdb"))
+      (std::filesystem::temp_directory_path() /
+       ("vslsph_surface_bench_" + std::to_string(state.range(0)) + "_" + std::to_string(state.range(1)) + ".vdb"))
           .string();
   double raster_s = 0, filter_s = 0, write_s = 0;
   std::size_t voxels = 0, too_small = 0;
@@ -78,6 +83,7 @@ void BM_SurfaceFrame(benchmark::State& state) {
   const double n = double(state.iterations());
   state.counters["particles"] = double(frame.size());
   state.counters["voxel_mm"] = 1e3 * params.voxel_size_m;
+  state.counters["rmin_voxels"] = params.min_radius_voxels;
   state.counters["too_small"] = double(too_small);
   state.counters["active_voxels"] = double(voxels);
   state.counters["vdb_bytes"] = double(std::filesystem::file_size(path));
@@ -86,7 +92,7 @@ void BM_SurfaceFrame(benchmark::State& state) {
   state.counters["write_ms"] = 1e3 * write_s / n;
   std::filesystem::remove(path);
 }
-BENCHMARK(BM_SurfaceFrame)->Arg(1000)->Arg(500)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
+BENCHMARK(BM_SurfaceFrame)->Args({1000, 0})->Args({1000, 100})->Args({500, 0})->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
 
 }  // namespace
 
