@@ -5,6 +5,7 @@
 #include <ostream>
 #include <stdexcept>
 
+#include "sim/io/binary_vector.h"
 #include "sim/sph_ops.h"
 
 namespace vslsph {
@@ -172,32 +173,17 @@ void Dfsph<D>::on_compact(const std::vector<char>& keep) {
   if (warm_divergence_.size() == keep.size()) compact_array(warm_divergence_, keep);
 }
 
-namespace {
-void write_reals(std::ostream& out, const std::vector<Real>& v) {
-  const std::uint64_t n = v.size();
-  out.write(reinterpret_cast<const char*>(&n), sizeof n);
-  out.write(reinterpret_cast<const char*>(v.data()), std::streamsize(n * sizeof(Real)));
-}
-void read_reals(std::istream& in, std::vector<Real>* v) {
-  std::uint64_t n = 0;
-  in.read(reinterpret_cast<char*>(&n), sizeof n);
-  if (!in || n > (std::uint64_t(1) << 34)) throw std::runtime_error("dfsph checkpoint state is corrupt");
-  v->resize(n);
-  in.read(reinterpret_cast<char*>(v->data()), std::streamsize(n * sizeof(Real)));
-  if (!in) throw std::runtime_error("dfsph checkpoint state is truncated");
-}
-}  // namespace
 
 template <int D>
 void Dfsph<D>::save_state(std::ostream& out) const {
-  write_reals(out, warm_density_);
-  write_reals(out, warm_divergence_);
+  write_vector(out, warm_density_);
+  write_vector(out, warm_divergence_);
 }
 
 template <int D>
 void Dfsph<D>::load_state(std::istream& in) {
-  read_reals(in, &warm_density_);
-  read_reals(in, &warm_divergence_);
+  read_vector(in, &warm_density_, "dfsph");
+  read_vector(in, &warm_divergence_, "dfsph");
 }
 
 template class Dfsph<2>;

@@ -5,6 +5,7 @@
 #include <ostream>
 #include <stdexcept>
 
+#include "sim/io/binary_vector.h"
 #include "sim/sph_ops.h"
 
 namespace vslsph {
@@ -159,23 +160,6 @@ void Vslsph<D>::on_compact(const std::vector<char>& keep) {
   if (clamp_run_.size() == keep.size()) compact_array(clamp_run_, keep);
 }
 
-namespace {
-template <typename T>
-void write_vector(std::ostream& out, const std::vector<T>& v) {
-  const std::uint64_t n = v.size();
-  out.write(reinterpret_cast<const char*>(&n), sizeof n);
-  out.write(reinterpret_cast<const char*>(v.data()), std::streamsize(n * sizeof(T)));
-}
-template <typename T>
-void read_vector(std::istream& in, std::vector<T>* v) {
-  std::uint64_t n = 0;
-  in.read(reinterpret_cast<char*>(&n), sizeof n);
-  if (!in || n > (std::uint64_t(1) << 34)) throw std::runtime_error("vslsph checkpoint state is corrupt");
-  v->resize(n);
-  in.read(reinterpret_cast<char*>(v->data()), std::streamsize(n * sizeof(T)));
-  if (!in) throw std::runtime_error("vslsph checkpoint state is truncated");
-}
-}  // namespace
 
 template <int D>
 void Vslsph<D>::save_state(std::ostream& out) const {
@@ -187,9 +171,9 @@ void Vslsph<D>::save_state(std::ostream& out) const {
 
 template <int D>
 void Vslsph<D>::load_state(std::istream& in) {
-  read_vector(in, &rho_h_);
-  read_vector(in, &rho_prev_);
-  read_vector(in, &clamp_run_);
+  read_vector(in, &rho_h_, "vslsph");
+  read_vector(in, &rho_prev_, "vslsph");
+  read_vector(in, &clamp_run_, "vslsph");
   in.read(reinterpret_cast<char*>(&stats_), sizeof stats_);
   if (!in) throw std::runtime_error("vslsph checkpoint state is truncated");
 }
