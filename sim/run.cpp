@@ -19,6 +19,15 @@ namespace fs = std::filesystem;
 
 std::string default_output_dir(const std::string& scene_name) { return (fs::path("out") / scene_name).string(); }
 
+int checked_last_frame(const Scene& scene, int first, int last) {
+  const int frames = scene.frame_count();
+  if (last < 0) last = frames;
+  if (last > frames || first < 1 || first > last)
+    throw InputError(scene.file, "--frames",
+                     fmt::format("expected a range within 1-{} (the scene's frames), got {}-{}", frames, first, last));
+  return last;
+}
+
 std::string frame_path(const std::string& dir, const std::string& stem, int frame, const std::string& ext) {
   return (fs::path(dir) / fmt::format("{}_{:04d}.{}", stem, frame, ext)).string();
 }
@@ -60,12 +69,7 @@ SimulateSummary run(const Scene& scene, const SimulateOptions& opt, Progress* pr
   SimulateSummary summary;
   const auto start = std::chrono::steady_clock::now();
   const std::string dir = opt.out_dir.empty() ? default_output_dir(scene.name) : opt.out_dir;
-  const int frames = scene.frame_count();
-  const int last = opt.last_frame < 0 ? frames : opt.last_frame;
-  if (last > frames || opt.first_frame < 1 || opt.first_frame > last)
-    throw InputError(scene.file, "--frames",
-                     fmt::format("expected a range within 1-{} (the scene's frames), got {}-{}", frames,
-                                 opt.first_frame, last));
+  const int last = checked_last_frame(scene, opt.first_frame, opt.last_frame);
   auto sim = std::make_unique<Simulation<D>>(scene, opt.solver);
   const std::string ckpt_dir = (fs::path(dir) / "checkpoint").string();
   const std::string part_dir = (fs::path(dir) / "particles").string();

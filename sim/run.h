@@ -37,6 +37,10 @@ struct SimulateSummary {
 std::string default_output_dir(const std::string& scene_name);
 std::string frame_path(const std::string& dir, const std::string& stem, int frame, const std::string& ext);
 
+/// The last frame of a --frames range (last < 0: the scene's last frame).
+/// Throws InputError(scene.file, "--frames") unless 1 <= first <= last <= frame_count.
+int checked_last_frame(const Scene& scene, int first, int last);
+
 /// Runs the simulate stage. Throws InputError (bad scene or option) or
 /// std::runtime_error (I/O, divergence).
 SimulateSummary simulate(const Scene& scene, const SimulateOptions& options, Progress* progress);

@@ -24,12 +24,7 @@ SurfaceSummary run_surface_stage(const Scene& scene, const SurfaceOptions& opt, 
   if (opt.voxel_size_m > 0) params.level_set.voxel_size_m = opt.voxel_size_m;
   const bool mesh = params.mesh || opt.mesh;
 
-  const int frames = scene.frame_count();
-  const int last = opt.last_frame < 0 ? frames : opt.last_frame;
-  if (last > frames || opt.first_frame < 1 || opt.first_frame > last)
-    throw InputError(scene.file, "--frames",
-                     fmt::format("expected a range within 1-{} (the scene's frames), got {}-{}", frames,
-                                 opt.first_frame, last));
+  const int last = checked_last_frame(scene, opt.first_frame, opt.last_frame);
   const std::string dir = opt.out_dir.empty() ? default_output_dir(scene.name) : opt.out_dir;
   const std::string part_dir = (fs::path(dir) / "particles").string();
   const std::string surf_dir = (fs::path(dir) / "surface").string();

@@ -32,14 +32,12 @@ void add_eq17_pressure_acceleration(World<D>& w) {
   const std::ptrdiff_t n = std::ptrdiff_t(f.size());
   std::vector<Real> volume(f.size());
   const Real* fluid_factor = w.fluid_grad_factor.data();
-  const Real* boundary_factor = w.boundary_grad_factor.data();
 #pragma omp parallel for schedule(static)
   for (std::ptrdiff_t i = 0; i < n; ++i) volume[i] = f.mass[i] / f.rho[i];
 #pragma omp parallel for schedule(static)
   for (std::ptrdiff_t i = 0; i < n; ++i) {
-    // Pair force f_ij = -V_i V_j (P_i + P_j) gradW_ij: every factor is
-    // symmetric in (i, j) and the averaged gradient is antisymmetric bit for bit.
-    // gradW_ij = F_ij x_ij with the factors F cached by compute_density (symmetric bit for bit).
+    // Pair force f_ij = -V_i V_j (P_i + P_j) gradW_ij, gradW_ij = F_ij x_ij with the
+    // factors F cached by compute_density: every factor is symmetric in (i, j) bit for bit.
     Vec<D> force = Vec<D>::Zero();
     const Vec<D> xi = f.x[i];
     for (Index e = w.fluid_neighbors.offset[i]; e < w.fluid_neighbors.offset[i + 1]; ++e) {
@@ -47,14 +45,8 @@ void add_eq17_pressure_acceleration(World<D>& w) {
       force -= ((volume[i] * volume[j]) * (f.p[i] + f.p[j]) * fluid_factor[e]) * (xi - f.x[j]);
     }
     Vec<D> ai = force / f.mass[i];
-    if (f.p[i] != 0) {
-      Vec<D> grad_sum = Vec<D>::Zero();
-      for (Index e = w.boundary_neighbors.offset[i]; e < w.boundary_neighbors.offset[i + 1]; ++e) {
-        const Index k = w.boundary_neighbors.index[e];
-        grad_sum += (w.boundary.volume[k] * boundary_factor[e]) * (xi - w.boundary.x[k]);
-      }
-      ai -= (w.rest_density * f.p[i] / (f.rho[i] * f.rho[i])) * grad_sum;
-    }
+    if (f.p[i] != 0)
+      ai -= (w.rest_density * f.p[i] / (f.rho[i] * f.rho[i])) * boundary_volume_gradient(w, std::size_t(i));
     f.a[i] += ai;
   }
 }
@@ -107,7 +99,6 @@ void Vslsph<D>::predict_density(World<D>& w, Real dt) {
   rho_h_.resize(f.size());
   // Positions have not moved since compute_density: its gradient factors hold.
   const Real* fluid_factor = w.fluid_grad_factor.data();
-  const Real* boundary_factor = w.boundary_grad_factor.data();
 #pragma omp parallel for schedule(static)
   for (std::ptrdiff_t i = 0; i < n; ++i) {
     const Vec<D> vi = f.v[i] + dt * f.a[i];
@@ -117,12 +108,7 @@ void Vslsph<D>::predict_density(World<D>& w, Real dt) {
       const Index j = w.fluid_neighbors.index[e];
       div += f.mass[j] * fluid_factor[e] * (vi - (f.v[j] + dt * f.a[j])).dot(xi - f.x[j]);
     }
-    Real boundary = 0;
-    for (Index e = w.boundary_neighbors.offset[i]; e < w.boundary_neighbors.offset[i + 1]; ++e) {
-      const Index k = w.boundary_neighbors.index[e];
-      boundary += w.boundary.volume[k] * boundary_factor[e] * vi.dot(xi - w.boundary.x[k]);
-    }
-    div += w.rest_density * boundary;
+    div += w.rest_density * vi.dot(boundary_volume_gradient(w, std::size_t(i)));
     rho_h_[i] = f.rho[i] + dt * div;
   }
 }

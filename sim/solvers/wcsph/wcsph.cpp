@@ -53,14 +53,12 @@ EquationOfState EquationOfState::read(JsonObject& params, const Scene& scene, co
 template <int D>
 void add_pressure_acceleration(World<D>& w) {
   FluidParticles<D>& f = w.fluid;
-  const BoundaryParticles<D>& b = w.boundary;
   const std::ptrdiff_t n = std::ptrdiff_t(f.size());
   std::vector<Real> dp(f.size());
 #pragma omp parallel for schedule(static)
   for (std::ptrdiff_t i = 0; i < n; ++i) dp[i] = f.p[i] / (f.rho[i] * f.rho[i]);
   // Kernel gradients come from the factors compute_density cached for this step.
   const Real* fluid_factor = w.fluid_grad_factor.data();
-  const Real* boundary_factor = w.boundary_grad_factor.data();
 #pragma omp parallel for schedule(static)
   for (std::ptrdiff_t i = 0; i < n; ++i) {
     Vec<D> ai = Vec<D>::Zero();
@@ -69,14 +67,7 @@ void add_pressure_acceleration(World<D>& w) {
       const Index j = w.fluid_neighbors.index[e];
       ai -= (f.mass[j] * (dp[i] + dp[j]) * fluid_factor[e]) * (xi - f.x[j]);
     }
-    if (dp[i] != 0) {
-      Vec<D> grad_sum = Vec<D>::Zero();
-      for (Index e = w.boundary_neighbors.offset[i]; e < w.boundary_neighbors.offset[i + 1]; ++e) {
-        const Index k = w.boundary_neighbors.index[e];
-        grad_sum += (b.volume[k] * boundary_factor[e]) * (xi - b.x[k]);
-      }
-      ai -= (w.rest_density * dp[i]) * grad_sum;
-    }
+    if (dp[i] != 0) ai -= (w.rest_density * dp[i]) * boundary_volume_gradient(w, std::size_t(i));
     f.a[i] += ai;
   }
 }
