@@ -57,11 +57,15 @@ Vslsph<D>::Vslsph(JsonObject& params, const Scene& scene) : eos_(EquationOfState
   const std::string rule = params.choice("h_update", "reference", {"reference", "recurrence", "incremental"});
   parse_h_update_rule(rule, &rule_);
   predicted_density_ = params.choice("h_density", "predicted", {"predicted", "last"}) == "predicted";
-  eq17_force_ = params.choice("pressure_force", "symmetric", {"symmetric", "eq17"}) == "eq17";
+  const std::string force = params.choice("pressure_force", "symmetric", {"symmetric", "eq17", "grad_h"});
+  force_ = force == "eq17" ? PressureForce::kEq17 : force == "grad_h" ? PressureForce::kGradH : PressureForce::kSymmetric;
   boundary_pressure_ = read_boundary_pressure(params);
   density_ = DensityIntegrator<D>(DensityScheme::read(params));
-  if (eq17_force_ && boundary_pressure_ == BoundaryPressure::kAdami)
+  if (force_ != PressureForce::kSymmetric && boundary_pressure_ == BoundaryPressure::kAdami)
     params.fail("boundary_pressure", "\"adami\" needs \"pressure_force\": \"symmetric\"");
+  // The grad-h form's density is its own gather sum, from which Omega follows.
+  if (force_ == PressureForce::kGradH && density_.scheme().continuity)
+    params.fail("density", "\"continuity\" needs \"pressure_force\": \"symmetric\" or \"eq17\"");
   bounds_.min_factor = params.positive("h_min_factor", bounds_.min_factor);
   if (bounds_.min_factor > 1) params.fail("h_min_factor", "expected a number in (0, 1] (a multiple of the initial h)");
   bounds_.max_factor = params.positive("h_max_factor", bounds_.max_factor);
@@ -90,12 +94,24 @@ void Vslsph<D>::update_smoothing_lengths(World<D>& w) {
   Real* clamp_run = f.carried_values(run_slot).data();
   long lower = 0, upper = 0, longest = stats_.longest_run;
   const std::ptrdiff_t sn = std::ptrdiff_t(n);
+  // The grad-h force needs the slope dh/drho of the rule at each particle (0 where clamped).
+  Real* dh_drho = nullptr;
+  if (force_ == PressureForce::kGradH) {
+    grad_h_.dh_drho.resize(n);
+    dh_drho = grad_h_.dh_drho.data();
+  }
 #pragma omp parallel for schedule(static) reduction(+ : lower, upper) reduction(max : longest)
   for (std::ptrdiff_t i = 0; i < sn; ++i) {
     const Real rho = rho_h && !std::isnan(rho_h[i]) ? rho_h[i] : f.rho[i];
     const Real before = rho_prev && !std::isnan(rho_prev[i]) ? rho_prev[i] : rho;
     const HUpdateInput in{f.h[i], f.h0[i], rho, before};
     const HUpdateResult r = update_smoothing_length(rule_, in, w.rest_density, D, bounds_);
+    if (dh_drho) {
+      const Real scale = rule_ == HUpdateRule::kReference ? in.h0 / w.rest_density
+                         : rule_ == HUpdateRule::kRecurrence ? in.h / w.rest_density
+                                                              : in.h / before;
+      dh_drho[i] = r.clamped != 0 ? Real(0) : -scale / Real(D);
+    }
     f.h[i] = r.h;
     if (rho_prev) rho_prev[i] = rho;
     if (r.clamped != 0) {
@@ -137,15 +153,18 @@ template <int D>
 StepReport Vslsph<D>::step(World<D>& w, Real dt_limit_s) {
   update_smoothing_lengths(w);
   update_neighbors(w);
+  const bool grad_h = force_ == PressureForce::kGradH;
   density_.save(w);
-  compute_density(w);
+  if (grad_h) compute_gather_density(w, &grad_h_);
+  else compute_density(w);
   density_.restore(w);
   FluidParticles<D>& f = w.fluid;
   const std::ptrdiff_t n = std::ptrdiff_t(f.size());
 #pragma omp parallel for schedule(static)
   for (std::ptrdiff_t i = 0; i < n; ++i) f.p[i] = eos_.pressure(f.rho[i]);
   compute_nonpressure_acceleration(w);
-  if (eq17_force_) add_eq17_pressure_acceleration(w);
+  if (grad_h) add_grad_h_pressure_acceleration(w, &grad_h_);
+  else if (force_ == PressureForce::kEq17) add_eq17_pressure_acceleration(w);
   else if (boundary_pressure_ == BoundaryPressure::kAdami) {
     adami_boundary_term(w, eos_, &boundary_term_);
     add_pressure_acceleration(w, &boundary_term_);
@@ -155,6 +174,8 @@ StepReport Vslsph<D>::step(World<D>& w, Real dt_limit_s) {
   StepReport report;
   report.dt_s = cfl_time_step(w, eos_.speed_of_sound, dt_limit_s);
   if (density_.scheme().continuity) density_.advance(w, report.dt_s, eos_.speed_of_sound);
+  else if (predicted_density_ && grad_h)
+    predict_gather_density(w, grad_h_, report.dt_s, f.carried_values(f.carry(kPredictedDensity, kNoValue)).data());
   else if (predicted_density_) predict_density(w, report.dt_s);
   integrate_symplectic_euler(w, report.dt_s);
   return report;

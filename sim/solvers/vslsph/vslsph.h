@@ -17,6 +17,9 @@
 //      fluid, and growing h lowers rho_i further (the self term): measured on the
 //      2D dam break (r = 1 cm) kinetic energy at 1.96 s of 2392 J/m with "eq17"
 //      against 761 with "symmetric" and 594 for WCSPH (docs/solvers.md).
+//      A third form, "grad_h", gathers the density with each particle's own h
+//      and adds the grad-h terms Omega_i, so that the force follows from the
+//      Lagrangian with h tied to rho by Eq. 16 (sim/solvers/vslsph/grad_h.h).
 //      Walls: Akinci's term -m_i rho0 sum_b V_b P_i/rho_i^2 gradW_ib;
 //   5. non-pressure forces of the scene's effects, CFL step, symplectic Euler.
 //
@@ -41,7 +44,7 @@
 //                   0.44 d(ln h) at 4 r), part of the pressure then lags the motion, which pumps
 //                   energy into every acoustic oscillation: measured, a resting 2D tank blows up
 //                   within 0.2 s whenever h may fall below h0 (docs/solvers.md).
-//   pressure_force  "symmetric" (default) | "eq17": the prefactor of the pair pressure force (step 4)
+//   pressure_force  "symmetric" (default) | "eq17" | "grad_h": the pair pressure force (step 4)
 //   boundary_pressure "akinci" (default) | "adami": the wall term, as WCSPH's (symmetric force only)
 //   density, density_diffusion  as WCSPH's (sim/density_diffusion.h)
 //   h_min_factor    lower bound of h / h0, default 1.0 (in (0, 1]; see h_update.h for why)
@@ -52,6 +55,7 @@
 #include "sim/density_diffusion.h"
 #include "sim/json_reader.h"
 #include "sim/solver.h"
+#include "sim/solvers/vslsph/grad_h.h"
 #include "sim/solvers/vslsph/h_update.h"
 #include "sim/solvers/wcsph/wcsph.h"
 
@@ -80,8 +84,10 @@ class Vslsph final : public Solver<D> {
  public:
   Vslsph(JsonObject& params, const Scene& scene);
   /// For tests: a solver with explicit settings.
-  Vslsph(const EquationOfState& eos, HUpdateRule rule, const HBounds& bounds, bool predicted_density = true)
-      : eos_(eos), rule_(rule), bounds_(bounds), predicted_density_(predicted_density) {}
+  Vslsph(const EquationOfState& eos, HUpdateRule rule, const HBounds& bounds, bool predicted_density = true,
+         bool grad_h_force = false)
+      : eos_(eos), rule_(rule), bounds_(bounds), predicted_density_(predicted_density),
+        force_(grad_h_force ? PressureForce::kGradH : PressureForce::kSymmetric) {}
 
   const char* name() const override { return "vslsph"; }
   StepReport step(World<D>& world, Real dt_limit_s) override;
@@ -101,7 +107,9 @@ class Vslsph final : public Solver<D> {
   HUpdateRule rule_ = HUpdateRule::kReference;
   HBounds bounds_;
   bool predicted_density_ = true;
-  bool eq17_force_ = false;  ///< "pressure_force": "eq17"; otherwise the symmetric p/rho^2 form
+  enum class PressureForce { kSymmetric, kEq17, kGradH };
+  PressureForce force_ = PressureForce::kSymmetric;  ///< "pressure_force"
+  GradHTerms grad_h_;  ///< the grad-h form's per-step terms
   BoundaryPressure boundary_pressure_ = BoundaryPressure::kAkinci;  ///< "boundary_pressure" (wcsph.h)
   std::vector<Real> boundary_term_;  ///< p_b / rho_b^2 of the step ("adami")
   /// "density", "density_diffusion" (sim/density_diffusion.h). With "continuity" the

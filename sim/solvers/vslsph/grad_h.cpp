@@ -1,0 +1,141 @@
+#include "sim/solvers/vslsph/grad_h.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace vslsph {
+
+template <int D>
+void compute_gather_density(World<D>& w, GradHTerms* t) {
+  FluidParticles<D>& f = w.fluid;
+  const BoundaryParticles<D>& b = w.boundary;
+  const Kernel<D>& kernel = w.kernel;
+  const std::ptrdiff_t n = std::ptrdiff_t(f.size());
+  const std::size_t pairs = w.fluid_neighbors.total();
+  const std::size_t wall_pairs = w.boundary_neighbors.total();
+  w.fluid_grad_factor.resize(pairs);
+  w.boundary_grad_factor.resize(wall_pairs);
+  t->own_factor.resize(pairs);
+  t->other_factor.resize(pairs);
+  t->boundary_factor.resize(wall_pairs);
+  t->omega.resize(f.size());
+  Real* const averaged = w.fluid_grad_factor.data();
+  Real* const averaged_wall = w.boundary_grad_factor.data();
+  Real* const own = t->own_factor.data();
+  Real* const other = t->other_factor.data();
+  Real* const own_wall = t->boundary_factor.data();
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t i = 0; i < n; ++i) {
+    const Real hi = f.h[i];
+    const auto ci = kernel.radius(hi);
+    const Vec<D> xi = f.x[i];
+    const Real self = kernel.self_value(hi);
+    Real rho = f.mass[i] * self;
+    Real drho_dh = -f.mass[i] * Real(D) * self;  // times 1/h_i below
+    for (Index e = w.fluid_neighbors.offset[i]; e < w.fluid_neighbors.offset[i + 1]; ++e) {
+      const Index j = w.fluid_neighbors.index[e];
+      const Real r = (xi - f.x[j]).norm();
+      Real wi, dwi;
+      kernel.value_and_derivative(r, ci, &wi, &dwi);
+      Real dwj = dwi;
+      if (f.h[j] != hi) {
+        Real wj;
+        kernel.value_and_derivative(r, f.h[j], &wj, &dwj);
+      }
+      rho += f.mass[j] * wi;
+      drho_dh -= f.mass[j] * (Real(D) * wi + r * dwi);
+      const Real inv_r = r > 0 ? Real(1) / r : Real(0);
+      own[e] = dwi * inv_r;
+      other[e] = dwj * inv_r;
+      // Eq. 17's average, bit-identical to Kernel::pair_derivative (addition commutes).
+      averaged[e] = (f.h[j] == hi ? dwi : Real(0.5) * (dwi + dwj)) * inv_r;
+    }
+    Real wall = 0, dwall_dh = 0;
+    for (Index e = w.boundary_neighbors.offset[i]; e < w.boundary_neighbors.offset[i + 1]; ++e) {
+      const Index k = w.boundary_neighbors.index[e];
+      const Real r = (xi - b.x[k]).norm();
+      Real wi, dwi;
+      kernel.value_and_derivative(r, ci, &wi, &dwi);
+      Real dwb = dwi;
+      if (b.h[k] != hi) {
+        Real wb;
+        kernel.value_and_derivative(r, b.h[k], &wb, &dwb);
+      }
+      wall += b.volume[k] * wi;
+      dwall_dh -= b.volume[k] * (Real(D) * wi + r * dwi);
+      const Real inv_r = r > 0 ? Real(1) / r : Real(0);
+      own_wall[e] = dwi * inv_r;
+      averaged_wall[e] = (b.h[k] == hi ? dwi : Real(0.5) * (dwi + dwb)) * inv_r;
+    }
+    f.rho[i] = rho + w.rest_density * wall;
+    drho_dh = (drho_dh + w.rest_density * dwall_dh) / hi;
+    t->omega[i] = std::max(Real(1) - t->dh_drho[i] * drho_dh, kMinOmega);
+  }
+}
+
+template <int D>
+void add_grad_h_pressure_acceleration(World<D>& w, GradHTerms* terms) {
+  GradHTerms& t = *terms;
+  FluidParticles<D>& f = w.fluid;
+  const std::ptrdiff_t n = std::ptrdiff_t(f.size());
+  const Real* own = t.own_factor.data();
+  const Real* other = t.other_factor.data();
+  const Real* own_wall = t.boundary_factor.data();
+  std::vector<Real>& coefficient = t.coefficient;
+  coefficient.resize(f.size());
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t i = 0; i < n; ++i) coefficient[i] = f.p[i] / (t.omega[i] * f.rho[i] * f.rho[i]);
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t i = 0; i < n; ++i) {
+    const Vec<D> xi = f.x[i];
+    const Real ci = coefficient[i];
+    Vec<D> ai = Vec<D>::Zero();
+    for (Index e = w.fluid_neighbors.offset[i]; e < w.fluid_neighbors.offset[i + 1]; ++e) {
+      const Index j = w.fluid_neighbors.index[e];
+      ai -= (f.mass[j] * (ci * own[e] + coefficient[j] * other[e])) * (xi - f.x[j]);
+    }
+    if (ci != 0) {
+      Vec<D> wall = Vec<D>::Zero();
+      for (Index e = w.boundary_neighbors.offset[i]; e < w.boundary_neighbors.offset[i + 1]; ++e) {
+        const Index k = w.boundary_neighbors.index[e];
+        wall += (w.boundary.volume[k] * own_wall[e]) * (xi - w.boundary.x[k]);
+      }
+      ai -= (w.rest_density * ci) * wall;
+    }
+    f.a[i] += ai;
+  }
+}
+
+template <int D>
+void predict_gather_density(const World<D>& w, const GradHTerms& t, Real dt, Real* rho_h) {
+  const FluidParticles<D>& f = w.fluid;
+  const std::ptrdiff_t n = std::ptrdiff_t(f.size());
+  const Real* own = t.own_factor.data();
+  const Real* own_wall = t.boundary_factor.data();
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t i = 0; i < n; ++i) {
+    const Vec<D> vi = f.v[i] + dt * f.a[i];
+    const Vec<D> xi = f.x[i];
+    Real rate = 0;
+    for (Index e = w.fluid_neighbors.offset[i]; e < w.fluid_neighbors.offset[i + 1]; ++e) {
+      const Index j = w.fluid_neighbors.index[e];
+      rate += f.mass[j] * own[e] * (vi - (f.v[j] + dt * f.a[j])).dot(xi - f.x[j]);
+    }
+    Real wall = 0;
+    for (Index e = w.boundary_neighbors.offset[i]; e < w.boundary_neighbors.offset[i + 1]; ++e) {
+      const Index k = w.boundary_neighbors.index[e];
+      wall += w.boundary.volume[k] * own_wall[e] * vi.dot(xi - w.boundary.x[k]);
+    }
+    rho_h[i] = f.rho[i] + dt * (rate + w.rest_density * wall) / t.omega[i];
+  }
+}
+
+#define VSLSPH_INSTANTIATE(D)                                                              \
+  template void compute_gather_density<D>(World<D>&, GradHTerms*);                         \
+  template void add_grad_h_pressure_acceleration<D>(World<D>&, GradHTerms*);       \
+  template void predict_gather_density<D>(const World<D>&, const GradHTerms&, Real, Real*);
+VSLSPH_INSTANTIATE(2)
+VSLSPH_INSTANTIATE(3)
+#undef VSLSPH_INSTANTIATE
+
+}  // namespace vslsph
