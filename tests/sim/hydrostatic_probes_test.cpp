@@ -65,7 +65,7 @@ ColumnReading read_column(const std::string& solver_json) {
 // +5-7 % low on the wall, Akinci about +78 %). Run with --gtest_also_run_disabled_tests.
 TEST(HydrostaticProbes, DISABLED_AdamiWallsWithinTwoPercent) {
   for (const char* solver : {R"({"method": "wcsph", "boundary_pressure": "adami"})",
-                             R"({"method": "vslsph", "boundary_pressure": "adami"})"}) {
+                             R"({"method": "vslsph", "pressure_force": "symmetric", "boundary_pressure": "adami"})"}) {
     const ColumnReading r = read_column(solver);
     EXPECT_LT(std::abs(r.floor_error), 0.02) << solver << " floor sensor error " << 100 * r.floor_error << " %";
     EXPECT_LT(r.worst_wall_error, 0.02) << solver << " wall sensor error " << 100 * r.worst_wall_error
@@ -77,8 +77,11 @@ TEST(HydrostaticProbes, DISABLED_AdamiWallsWithinTwoPercent) {
 // term at least fivefold, and the column settles under both.
 TEST(HydrostaticProbes, AdamiWallsBeatAkinciFivefold) {
   for (const char* method : {"wcsph", "vslsph"}) {
-    const std::string akinci_json = std::string(R"({"method": ")") + method + "\"}";
-    const std::string adami_json = std::string(R"({"method": ")") + method + R"(", "boundary_pressure": "adami"})";
+    // VSLSPH's Adami term exists for its symmetric force: compare both walls under that force.
+    const std::string force = std::string(method) == "vslsph" ? R"(, "pressure_force": "symmetric")" : "";
+    const std::string akinci_json = std::string(R"({"method": ")") + method + "\"" + force + "}";
+    const std::string adami_json =
+        std::string(R"({"method": ")") + method + "\"" + force + R"(, "boundary_pressure": "adami"})";
     const ColumnReading akinci = read_column(akinci_json);
     const ColumnReading adami = read_column(adami_json);
     std::printf("%s floor error: akinci %+.2f %%, adami %+.2f %%; worst wall error: akinci %.2f %% (y = %.2f m), "

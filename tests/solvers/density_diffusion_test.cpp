@@ -98,7 +98,9 @@ SloshResult slosh(const std::string& solver_json) {
 
 TEST(DensityDiffusion, LowersDensityVarianceOfSloshingTank) {
   for (const char* method : {"wcsph", "vslsph"}) {
-    const std::string base = std::string(R"({"method": ")") + method + R"(", "density": "continuity")";
+    // VSLSPH integrates the density only under its averaged-kernel forces.
+    const std::string force = std::string(method) == "vslsph" ? R"(, "pressure_force": "symmetric")" : "";
+    const std::string base = std::string(R"({"method": ")") + method + "\"" + force + R"(, "density": "continuity")";
     const SloshResult none = slosh(base + "}");
     const SloshResult molteni = slosh(base + R"(, "density_diffusion": {"model": "molteni"}})");
     const SloshResult fourtakas = slosh(base + R"(, "density_diffusion": {"model": "fourtakas"}})");
@@ -120,7 +122,8 @@ TEST(DensityDiffusion, LowersDensityVarianceOfSloshingTank) {
 TEST(DensityDiffusion, DISABLED_ContinuityTankSettles) {
   for (const char* method : {"wcsph", "vslsph"}) {
     for (const char* model : {"none", "molteni", "fourtakas"}) {
-      const std::string json = std::string(R"({"method": ")") + method + R"(", "density": "continuity")" +
+      const std::string force = std::string(method) == "vslsph" ? R"(, "pressure_force": "symmetric")" : "";
+      const std::string json = std::string(R"({"method": ")") + method + "\"" + force + R"(, "density": "continuity")" +
                                (std::string(model) == "none"
                                     ? std::string("}")
                                     : std::string(R"(, "density_diffusion": {"model": ")") + model + "\"}}");

@@ -145,8 +145,9 @@ const char* known_failure(const std::string& name, const std::string& solver) {
     const char *name, *solver, *why;
   };
   static const Known kKnown[] = {
-      {"splash", "vslsph", "kinetic energy 5.4 % of the releasable above the potential energy released (issue 10)"},
-      {"jet", "vslsph", "rho/rho0 1.34 at the 10 m/s impact and 24 % energy excess (issue 10)"},
+      {"jet", "vslsph",
+       "rho/rho0 1.37 at the 10 m/s impact: VSLSPH's default linear EOS (the paper's) is softer than Tait at "
+       "large compression; with \"eos\": \"tait\" it reaches 1.24, WCSPH's 1.23"},
   };
   for (const Known& k : kKnown)
     if (name == k.name && solver == k.solver) return k.why;

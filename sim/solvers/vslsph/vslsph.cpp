@@ -57,7 +57,7 @@ Vslsph<D>::Vslsph(JsonObject& params, const Scene& scene) : eos_(EquationOfState
   const std::string rule = params.choice("h_update", "reference", {"reference", "recurrence", "incremental"});
   parse_h_update_rule(rule, &rule_);
   predicted_density_ = params.choice("h_density", "predicted", {"predicted", "last"}) == "predicted";
-  const std::string force = params.choice("pressure_force", "symmetric", {"symmetric", "eq17", "grad_h"});
+  const std::string force = params.choice("pressure_force", "grad_h", {"grad_h", "symmetric", "eq17"});
   force_ = force == "eq17" ? PressureForce::kEq17 : force == "grad_h" ? PressureForce::kGradH : PressureForce::kSymmetric;
   boundary_pressure_ = read_boundary_pressure(params);
   density_ = DensityIntegrator<D>(DensityScheme::read(params));

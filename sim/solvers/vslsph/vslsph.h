@@ -10,16 +10,20 @@
 //      and a pair-symmetric pressure force with the averaged kernel gradient
 //      gradW_ij = (gradW(x_ij, h_i) + gradW(x_ij, h_j)) / 2 of Eq. 17, so that
 //      f_ij = -f_ji exactly. Two prefactors ("pressure_force"):
-//        "symmetric" (default)  f_i = -m_i sum_j m_j (P_i/rho_i^2 + P_j/rho_j^2) gradW_ij
+//        "symmetric"            f_i = -m_i sum_j m_j (P_i/rho_i^2 + P_j/rho_j^2) gradW_ij
 //        "eq17"                 f_i = -V_i sum_j V_j (P_i + P_j) gradW_ij,  V = m / rho
 //      Eq. 17's V_i V_j (P_i + P_j) gives a splash particle (rho_i << rho_j) an
 //      acceleration rho_j / rho_i times the symmetric form's next to pressurised
 //      fluid, and growing h lowers rho_i further (the self term): measured on the
 //      2D dam break (r = 1 cm) kinetic energy at 1.96 s of 2392 J/m with "eq17"
 //      against 761 with "symmetric" and 594 for WCSPH (docs/solvers.md).
-//      A third form, "grad_h", gathers the density with each particle's own h
+//      The default, "grad_h", gathers the density with each particle's own h
 //      and adds the grad-h terms Omega_i, so that the force follows from the
 //      Lagrangian with h tied to rho by Eq. 16 (sim/solvers/vslsph/grad_h.h).
+//      Measured on the same dam break: 564 J/m at 1.96 s (WCSPH 569,
+//      "symmetric" 797), neighbour-count variance 5.47 (WCSPH 6.74, "symmetric"
+//      6.47); on the 59k 3D dam break about 1.05x the step time of
+//      "symmetric" and half its mean compression (docs/solvers.md).
 //      Walls: Akinci's term -m_i rho0 sum_b V_b P_i/rho_i^2 gradW_ib;
 //   5. non-pressure forces of the scene's effects, CFL step, symplectic Euler.
 //
@@ -44,9 +48,9 @@
 //                   0.44 d(ln h) at 4 r), part of the pressure then lags the motion, which pumps
 //                   energy into every acoustic oscillation: measured, a resting 2D tank blows up
 //                   within 0.2 s whenever h may fall below h0 (docs/solvers.md).
-//   pressure_force  "symmetric" (default) | "eq17" | "grad_h": the pair pressure force (step 4)
-//   boundary_pressure "akinci" (default) | "adami": the wall term, as WCSPH's (symmetric force only)
-//   density, density_diffusion  as WCSPH's (sim/density_diffusion.h)
+//   pressure_force  "grad_h" (default) | "symmetric" | "eq17": the pair pressure force (step 4)
+//   boundary_pressure "akinci" (default) | "adami": the wall term, as WCSPH's ("adami" needs "symmetric")
+//   density, density_diffusion  as WCSPH's (sim/density_diffusion.h; "continuity" needs "symmetric" or "eq17")
 //   h_min_factor    lower bound of h / h0, default 1.0 (in (0, 1]; see h_update.h for why)
 //   h_max_factor    upper bound of h / h0, default 1.5 (>= 1)
 
