@@ -5,7 +5,9 @@
 #include <tbb/global_control.h>
 #include <unistd.h>
 
+#include <csignal>
 #include <cstdio>
+#include <cstring>
 #include <thread>
 
 namespace vslsph::cli {
@@ -49,12 +51,36 @@ std::string duration_text(double s) {
   return fmt::format("{}s", t);
 }
 
+// The first SIGINT or SIGTERM is recorded and polled between steps and frames;
+// a second one restores the default action and re-raises, so an impatient user
+// (or a farm's kill escalation) still ends the process at once.
+volatile std::sig_atomic_t g_stop_signal = 0;
+
+extern "C" void on_stop_signal(int sig) {
+  if (g_stop_signal != 0) {
+    std::signal(sig, SIG_DFL);
+    std::raise(sig);
+    return;
+  }
+  g_stop_signal = sig;
+}
+
 class ConsoleProgress final : public Progress {
  public:
-  ConsoleProgress() : tty_(::isatty(::fileno(stderr)) != 0) {}
+  ConsoleProgress() : tty_(::isatty(::fileno(stderr)) != 0) {
+    struct sigaction action;
+    std::memset(&action, 0, sizeof action);
+    action.sa_handler = on_stop_signal;
+    sigemptyset(&action.sa_mask);
+    ::sigaction(SIGINT, &action, &previous_int_);
+    ::sigaction(SIGTERM, &action, &previous_term_);
+  }
   ~ConsoleProgress() override {
+    ::sigaction(SIGINT, &previous_int_, nullptr);
+    ::sigaction(SIGTERM, &previous_term_, nullptr);
     if (tty_ && drawn_) std::fputc('\n', stderr);
   }
+  bool cancelled() override { return g_stop_signal != 0; }
   void update(const ProgressInfo& p) override {
     std::string line = fmt::format("[{}] frame {}/{}", p.stage, p.frame, p.last_frame);
     if (p.sim_time_s >= 0) line += fmt::format("  t {:.3f} s", p.sim_time_s);
@@ -74,10 +100,23 @@ class ConsoleProgress final : public Progress {
  private:
   bool tty_;
   bool drawn_ = false;
+  struct sigaction previous_int_, previous_term_;
 };
 
 }  // namespace
 
 std::unique_ptr<Progress> make_console_progress() { return std::make_unique<ConsoleProgress>(); }
+
+int stop_signal() { return int(g_stop_signal); }
+
+int report_stop(const char* stage) {
+  const int sig = stop_signal();
+  if (sig == 0) return 0;
+  fmt::print(stderr,
+             "\n{}: stopped by {}; every frame written so far is complete (no file is left half-written). Run the "
+             "same command again to resume.\n",
+             stage, sig == SIGINT ? "SIGINT" : sig == SIGTERM ? "SIGTERM" : "a signal");
+  return 128 + sig;
+}
 
 }  // namespace vslsph::cli

@@ -28,7 +28,17 @@ void set_threads(int n);
 void parse_frame_range(const std::string& text, int* first, int* last);
 
 /// A carriage-return progress line on a terminal; otherwise (a log file or pipe) one line per finished frame.
+/// While it exists, SIGINT and SIGTERM ask the stage to stop (Progress::cancelled): simulate abandons the
+/// frame it is stepping, surface and render finish theirs; every file written is complete. A second signal
+/// ends the process at once.
 std::unique_ptr<Progress> make_console_progress();
+
+/// The signal (SIGINT, SIGTERM) that asked the running stage to stop, or 0.
+int stop_signal();
+
+/// If a signal stopped `stage`, prints how to resume and returns the exit code 128 + signal (the shell's
+/// convention: 130 for SIGINT, 143 for SIGTERM); otherwise returns 0.
+int report_stop(const char* stage);
 
 // Each subcommand registers itself and returns its action.
 Command add_check_command(CLI::App& app);

@@ -37,6 +37,7 @@ Command add_preview_command(CLI::App& app) {
             auto progress = make_console_progress();
             const render::PreviewSummary s = render::preview_frames(scene, opt, progress.get());
             progress.reset();
+            if (const int code = report_stop("preview")) return code;
             const std::string dir = opt.out_dir.empty() ? default_output_dir(scene.name) : opt.out_dir;
             fmt::print(stderr, "{}/preview: {} frames drawn, {} up to date, {:.1f} s\n", dir, s.frames_written,
                        s.frames_skipped, s.wall_s);

@@ -41,6 +41,7 @@ Command add_render_command(CLI::App& app) {
             auto progress = make_console_progress();
             const render::RenderSummary s = render::render_frames(scene, opt, progress.get());
             progress.reset();
+            if (const int code = report_stop("render")) return code;
             const std::string dir = opt.out_dir.empty() ? default_output_dir(scene.name) : opt.out_dir;
             const std::uint64_t rays = s.rays.primary_rays + s.rays.specular_rays + s.rays.shadow_rays;
             fmt::print(stderr, "{}/frames: {} frames rendered, {} up to date, {:.1f} s ({:.2f} Mrays/s)\n", dir,

@@ -102,12 +102,13 @@ Command add_run_command(CLI::App& app) {
             sim.last_frame = last;
             sim.force = a->force;
             const SimulateSummary ss = simulate(scene, sim, progress.get());
-            if (ss.cancelled) return int(kRuntimeError);
+            if (const int code = report_stop("run")) return code;
             fmt::print(stderr, "\n[run] simulate: {} frames written, {} steps, {:.1f} s\n", ss.frames_written, ss.steps,
                        ss.wall_s);
             std::vector<std::string> videos;
             if (o.render) {
               const int surfaced = surface_stale_frames(scene, out, first, last, progress.get());
+              if (const int code = report_stop("run")) return code;
               fmt::print(stderr, "\n[run] surface: {} frames meshed\n", surfaced);
               render::RenderOptions ro;
               ro.out_dir = out;
@@ -118,6 +119,7 @@ Command add_run_command(CLI::App& app) {
               ro.width = a->width;
               ro.height = a->height;
               const render::RenderSummary rs = render::render_frames(scene, ro, progress.get());
+              if (const int code = report_stop("run")) return code;
               fmt::print(stderr, "\n[run] render: {} frames, {:.1f} s\n", rs.frames_written, rs.wall_s);
               if (o.video && !a->no_video) videos.push_back(video_if_stale(scene, out, "frames", first, last, o));
             }
@@ -130,6 +132,7 @@ Command add_run_command(CLI::App& app) {
               po.width = a->width;
               po.height = a->height;
               const render::PreviewSummary ps = render::preview_frames(scene, po, progress.get());
+              if (const int code = report_stop("run")) return code;
               fmt::print(stderr, "\n[run] preview: {} frames, {:.1f} s\n", ps.frames_written, ps.wall_s);
               if (o.video && !a->no_video) videos.push_back(video_if_stale(scene, out, "preview", first, last, o));
             }

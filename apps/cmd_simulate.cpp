@@ -44,6 +44,7 @@ Command add_simulate_command(CLI::App& app) {
             auto progress = make_console_progress();
             const SimulateSummary s = simulate(scene, opt, progress.get());
             progress.reset();
+            if (const int code = report_stop("simulate")) return code;
             const std::string dir = opt.out_dir.empty() ? default_output_dir(scene.name) : opt.out_dir;
             if (s.frames_written == 0 && s.steps == 0)
               fmt::print(stderr, "{}: every requested frame is complete (use --force to recompute)\n", dir);

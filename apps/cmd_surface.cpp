@@ -42,6 +42,7 @@ Command add_surface_command(CLI::App& app) {
             auto progress = make_console_progress();
             const SurfaceSummary s = run_surface_stage(scene, opt, progress.get());
             progress.reset();
+            if (const int code = report_stop("surface")) return code;
             const std::string dir = opt.out_dir.empty() ? default_output_dir(scene.name) : opt.out_dir;
             fmt::print(stderr, "{}: {} surface frames written, {} already complete, voxel {:g} m, {:.1f} s\n", dir,
                        s.frames_written, s.frames_skipped, s.voxel_size_m, s.wall_s);

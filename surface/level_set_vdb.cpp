@@ -24,6 +24,7 @@
 #include <tbb/parallel_reduce.h>
 
 #include "sim/io/atomic_file.h"
+#include "sim/io/vdb_archive.h"
 #include "sim/kernels.h"
 #include "surface/level_set.h"
 
@@ -287,18 +288,12 @@ void SurfaceVolume::write_vdb(const std::string& path, int frame, double time_s,
   openvdb::MetaMap file_meta;
   file_meta.insertMeta("creator", openvdb::StringMetadata("vslsph surface"));
 
-  const std::string tmp = temporary_path(path);
   try {
-    openvdb::io::File file(tmp);
-    file.setCompression(compression);
-    file.write(grids, file_meta);
-    file.close();
+    // Through our own stream, so that a failed write throws (sim/io/vdb_archive.h).
+    write_file_atomically(path, [&](std::ostream& out) { write_vdb_archive(out, grids, file_meta, compression); });
   } catch (const openvdb::Exception& e) {
-    std::error_code ec;
-    std::filesystem::remove(tmp, ec);
     throw std::runtime_error(path + ": cannot write the VDB file: " + e.what());
   }
-  commit_temporary(tmp, path);
 }
 
 SurfaceVolume build_surface(const ParticleFrame& frame, const LevelSetParams& params) {

@@ -1,7 +1,10 @@
 #pragma once
 // Files that appear whole or not at all: write to a temporary name in the same
 // folder, flush, then rename over the target. A killed run leaves at most a
-// stray "*.tmp-<pid>" file, never a half-written frame.
+// stray "<name>.tmp-<host>-<pid>" file, never a half-written frame, and the
+// next run that writes into that folder on the same host removes the strays of
+// processes that are gone. (Another host's strays are left alone: on a farm's
+// shared disk that process may still be writing.)
 
 #include <functional>
 #include <iosfwd>

@@ -13,6 +13,7 @@
 #include <stdexcept>
 
 #include "sim/io/atomic_file.h"
+#include "sim/io/vdb_archive.h"
 #include "sim/io/particle_frame.h"
 
 namespace vslsph {
@@ -80,16 +81,13 @@ void write_particle_frame_vdb(const std::string& path, const ParticleFrame& fram
   grid->insertMeta("time", openvdb::DoubleMetadata(frame.time_s));
   grid->insertMeta("dimension", openvdb::Int32Metadata(frame.dimension));
 
-  const std::string tmp = temporary_path(path);
   try {
-    openvdb::io::File file(tmp);
-    file.write(openvdb::GridCPtrVec{grid});
-    file.close();
+    write_file_atomically(path, [&](std::ostream& out) {
+      write_vdb_archive(out, openvdb::GridCPtrVec{grid}, openvdb::MetaMap(), openvdb::io::Archive::DEFAULT_COMPRESSION_FLAGS);
+    });
   } catch (const openvdb::Exception& e) {
-    std::filesystem::remove(tmp);
     throw std::runtime_error(path + ": cannot write the VDB file: " + e.what());
   }
-  commit_temporary(tmp, path);
 }
 
 ParticleFrame read_particle_frame_vdb(const std::string& path) {

@@ -9,6 +9,7 @@
 #include <cstring>
 #include <unistd.h>
 
+#include "sim/io/atomic_file.h"
 #include "surface/level_set.h"
 #include "surface/surface_params.h"
 #include "surface/triangle_mesh.h"
@@ -94,7 +95,7 @@ TEST(Mesh, PlyIsBinaryLittleEndianFloatXyzWithUcharIntFaceLists) {
   EXPECT_EQ(back.vertices, m.vertices);
   EXPECT_EQ(back.faces, m.faces);
   EXPECT_NEAR(mesh_signed_volume(back), 1.0 / 6.0, 1e-7);
-  EXPECT_FALSE(std::filesystem::exists(path + ".tmp-" + std::to_string(::getpid())));
+  EXPECT_FALSE(std::filesystem::exists(temporary_path(path))) << "the writer's temporary was left behind";
 }
 
 TEST(Mesh, ReaderRejectsOtherLayouts) {
