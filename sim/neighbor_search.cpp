@@ -18,6 +18,7 @@ void CellGrid<D>::build(const VecArray<D>& x, const std::vector<Real>& h, Real m
   max_h_ = 0;
   if (n == 0) {
     cell_start_.assign(2, 0);
+    near_max_h_.assign(1, Real(0));
     dims_.setOnes();
     return;
   }
@@ -64,12 +65,41 @@ void CellGrid<D>::build(const VecArray<D>& x, const std::vector<Real>& h, Real m
   for (std::size_t i = 0; i < n; ++i) ++cell_start_[cell_of_[i] + 1];
   for (std::size_t c = 0; c < cells; ++c) cell_start_[c + 1] += cell_start_[c];
   // Stable scatter: within a cell, particles keep their storage order.
-  std::vector<Index> fill(cell_start_.begin(), cell_start_.end() - 1);
-  for (std::size_t i = 0; i < n; ++i) sorted_[fill[cell_of_[i]]++] = Index(i);
+  fill_.assign(cell_start_.begin(), cell_start_.end() - 1);
+  for (std::size_t i = 0; i < n; ++i) sorted_[fill_[cell_of_[i]]++] = Index(i);
 #pragma omp parallel for schedule(static)
   for (std::size_t k = 0; k < n; ++k) {
     xs_[k] = x[sorted_[k]];
     hs_[k] = h[sorted_[k]];
+  }
+  // near_max_h_: the largest h per cell, then dilated by a separable max
+  // filter over +-R cells per axis, R covering max h plus a margin of up to
+  // 0.25 max h (the skin of update_neighbors is 0.15 max h).
+  near_margin_ = Real(0.25) * max_h;
+  const long R = long(std::floor((max_h + near_margin_) / cell_size_)) + 1;
+  near_max_h_.resize(cells);
+  const std::ptrdiff_t n_cells = std::ptrdiff_t(cells);
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t c = 0; c < n_cells; ++c) {
+    Real m = 0;
+    for (Index k = cell_start_[c]; k < cell_start_[c + 1]; ++k) m = std::max(m, hs_[k]);
+    near_max_h_[std::size_t(c)] = m;
+  }
+  dilate_scratch_.resize(cells);
+  std::size_t stride = 1;
+  for (int d = 0; d < D; ++d) {
+    const long dim = dims_[d];
+    const std::size_t s = stride;
+#pragma omp parallel for schedule(static)
+    for (std::ptrdiff_t c = 0; c < n_cells; ++c) {
+      const long k = long((std::size_t(c) / s) % std::size_t(dim));
+      const long a = std::max(0L, k - R), b = std::min(dim - 1, k + R);
+      Real m = 0;
+      for (long q = a; q <= b; ++q) m = std::max(m, near_max_h_[std::size_t(c) + std::size_t(q - k) * s]);
+      dilate_scratch_[std::size_t(c)] = m;
+    }
+    near_max_h_.swap(dilate_scratch_);
+    stride *= std::size_t(dim);
   }
 }
 

@@ -4,10 +4,13 @@
 // Two particles i, j are neighbours iff |x_i - x_j| < max(h_i, h_j) (Li et al.
 // 2023, "Symmetrical forces"): the relation is symmetric, so pair forces built
 // on it are equal and opposite. The paper calls grid search "not applicable" to
-// variable h; it is, with the reach of each query set to max(h_i, max_j h_j):
-// particles are counting-sorted into a uniform grid whose cell edge is half
-// the largest support in the set, so a query visits at most 5^D cells, and
-// each row of cells along x is one contiguous run of the sorted positions.
+// variable h; it is: particles are counting-sorted into a uniform grid whose
+// cell edge is half the largest support in the set, and each row of cells
+// along x is one contiguous run of the sorted positions. A query of radius r
+// reaches max(r, h_near) + margin, h_near the largest h of the points close
+// enough to reach its cell (a per-cell maximum, dilated once per build), so
+// one particle with a large h widens only the queries near it (issue 14),
+// not every query of the set.
 //
 // Lists are stored as CSR (offsets + indices), built in one parallel pass with
 // per-thread buffers; the order is deterministic for a fixed thread count.
@@ -57,6 +60,13 @@ class CellGrid {
   Real max_h_ = 0;
   Eigen::Matrix<long, D, 1> dims_ = Eigen::Matrix<long, D, 1>::Ones();
   std::vector<Index> cell_start_;  // dense, size cells + 1
+  /// Per cell c, the largest h of any point within near_reach_cells_ cells of
+  /// c along every axis (m): every point that can reach a query point in c
+  /// with a margin up to near_margin_.
+  std::vector<Real> near_max_h_;
+  std::vector<Real> dilate_scratch_;
+  Real near_margin_ = 0;  ///< m
+  std::vector<Index> fill_;        // scratch of build
   std::vector<Index> sorted_;
   std::vector<Index> cell_of_;     // scratch
   VecArray<D> xs_;                 // positions in sorted order
@@ -93,7 +103,21 @@ template <int D>
 template <typename Visit>
 void CellGrid<D>::for_each_near(const Vec<D>& x, Real r, Visit&& visit, Real margin) const {
   if (sorted_.empty()) return;
-  const Real reach = (r > max_h_ ? r : max_h_) + margin;
+  // The largest h that can reach x: that of the cells around x's cell (see
+  // near_max_h_), or of the whole set if x lies outside the grid or the margin
+  // exceeds the one near_max_h_ was dilated for.
+  Real h_near = max_h_;
+  if (margin <= near_margin_) {
+    std::size_t c = 0;
+    bool inside = true;
+    for (int d = D - 1; d >= 0; --d) {
+      const Real k = (x[d] - origin_[d]) / cell_size_;
+      inside = inside && k >= 0 && k < Real(dims_[d]);
+      c = c * std::size_t(dims_[d]) + (inside ? std::size_t(k) : 0);
+    }
+    if (inside) h_near = near_max_h_[c];
+  }
+  const Real reach = (r > h_near ? r : h_near) + margin;
   Eigen::Matrix<long, D, 1> lo, hi;
   for (int d = 0; d < D; ++d) {
     const Real a = (x[d] - reach - origin_[d]) / cell_size_;

@@ -61,6 +61,44 @@ TEST(NeighborSearch, MatchesBruteForce3D) { check_against_brute_force<3>(0.02, 0
 TEST(NeighborSearch, MatchesBruteForceWideRange2D) { check_against_brute_force<2>(0.001, 0.2, 3); }
 TEST(NeighborSearch, MatchesBruteForceWideRange3D) { check_against_brute_force<3>(0.005, 0.3, 4); }
 
+// One isolated particle with a large h (issue 14): queries reach by the h
+// near them, so the particles around the big one must still list it, and
+// candidate lists with a margin (inside and beyond the dilated one) too.
+template <int D>
+void check_one_big_h(unsigned seed) {
+  VecArray<D> x, y;
+  std::vector<Real> h, hy;
+  const double h_lo = D == 2 ? 0.04 : 0.09, h_hi = D == 2 ? 0.05 : 0.11;
+  random_cloud<D>(D == 2 ? 2500 : 4000, h_lo, h_hi, seed, &x, &h);
+  random_cloud<D>(D == 2 ? 400 : 1500, h_lo, h_hi, seed + 1, &y, &hy);
+  h[17] = 4 * h_hi;
+  hy[5] = 3 * h_hi;
+  for (int d = 0; d < D; ++d) y[7][d] = 1.6;  // a boundary point outside the fluid's box
+  hy[7] = 0.8;
+  CellGrid<D> grid, grid_y;
+  grid.build(x, h);
+  grid_y.build(y, hy);
+  NeighborSearch<D> search;
+  NeighborLists fast, slow;
+  for (Real margin : {Real(0), Real(0.01), Real(0.1)}) {
+    std::vector<Real> hm(h), hym(hy);
+    for (Real& v : hm) v += margin;
+    for (Real& v : hym) v += margin;
+    // With every h grown by the margin, brute force gives exactly the candidates.
+    search.find(x, h, grid, true, &fast, margin);
+    find_neighbors_brute_force<D>(x, hm, x, hm, true, &slow);
+    expect_same_sets(fast, slow);
+    search.find(x, h, grid_y, false, &fast, margin);
+    find_neighbors_brute_force<D>(x, hm, y, hym, false, &slow);
+    expect_same_sets(fast, slow);
+    search.find(y, hy, grid, false, &fast, margin);
+    find_neighbors_brute_force<D>(y, hym, x, hm, false, &slow);
+    expect_same_sets(fast, slow);
+  }
+}
+TEST(NeighborSearch, OneBigHMatchesBruteForce2D) { check_one_big_h<2>(21); }
+TEST(NeighborSearch, OneBigHMatchesBruteForce3D) { check_one_big_h<3>(22); }
+
 TEST(NeighborSearch, RelationIsSymmetric) {
   VecArray<3> x;
   std::vector<Real> h;
