@@ -143,7 +143,70 @@ void build_lists(std::size_t n, std::vector<std::vector<Index>>* buffers, Neighb
   }
 }
 
+// build_lists with two outputs filled in the same pass: append2(i, buf0, buf1)
+// appends to both; buffers holds two per thread.
+template <typename Append>
+void build_lists2(std::size_t n, std::vector<std::vector<Index>>* buffers, NeighborLists* out0, NeighborLists* out1,
+                  Append&& append) {
+  NeighborLists* const outs[2] = {out0, out1};
+  for (NeighborLists* out : outs) out->offset.assign(n + 1, 0);
+  const int max_threads = omp_get_max_threads();
+  if (int(buffers->size()) < 2 * max_threads) buffers->resize(2 * std::size_t(max_threads));
+  int used_threads = 1;
+#pragma omp parallel
+  {
+    const int t = omp_get_thread_num();
+    const int nt = omp_get_num_threads();
+#pragma omp single
+    used_threads = nt;
+    const std::size_t begin = n * std::size_t(t) / std::size_t(nt);
+    const std::size_t end = n * std::size_t(t + 1) / std::size_t(nt);
+    std::vector<Index>& buf0 = (*buffers)[2 * std::size_t(t)];
+    std::vector<Index>& buf1 = (*buffers)[2 * std::size_t(t) + 1];
+    buf0.clear();
+    buf1.clear();
+    for (std::size_t i = begin; i < end; ++i) {
+      const std::size_t before0 = buf0.size(), before1 = buf1.size();
+      append(i, buf0, buf1);
+      out0->offset[i + 1] = Index(buf0.size() - before0);
+      out1->offset[i + 1] = Index(buf1.size() - before1);
+    }
+  }
+  for (NeighborLists* out : outs) {
+    for (std::size_t i = 0; i < n; ++i) out->offset[i + 1] += out->offset[i];
+    out->index.resize(out->offset[n]);
+  }
+  const std::ptrdiff_t parts = 2 * std::ptrdiff_t(used_threads);
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t p = 0; p < parts; ++p) {
+    const std::ptrdiff_t t = p / 2;
+    NeighborLists* out = outs[p % 2];
+    const std::size_t begin = n * std::size_t(t) / std::size_t(used_threads);
+    const std::vector<Index>& buf = (*buffers)[std::size_t(p)];
+    std::copy(buf.begin(), buf.end(), out->index.begin() + out->offset[begin]);
+  }
+}
+
 }  // namespace
+
+template <int D>
+void NeighborSearch<D>::find_with_exact(const VecArray<D>& xa, const std::vector<Real>& ha,
+                                        const CellGrid<D>& grid_b, const std::vector<Real>& hb, bool same_set,
+                                        Real margin, NeighborLists* candidates, NeighborLists* exact) {
+  build_lists2(xa.size(), &thread_buffers_, candidates, exact,
+               [&](std::size_t i, std::vector<Index>& cand, std::vector<Index>& near) {
+                 const Real hi = ha[i];
+                 grid_b.for_each_near(
+                     xa[i], hi,
+                     [&](Index j, const Vec<D>&, Real d2) {
+                       if (same_set && j == Index(i)) return;
+                       cand.push_back(j);
+                       const Real r = std::max(hi, hb[j]);
+                       if (d2 < r * r) near.push_back(j);
+                     },
+                     margin);
+               });
+}
 
 template <int D>
 void NeighborSearch<D>::find(const VecArray<D>& xa, const std::vector<Real>& ha, const CellGrid<D>& grid_b,

@@ -83,6 +83,13 @@ class NeighborSearch {
   void find(const VecArray<D>& xa, const std::vector<Real>& ha, const CellGrid<D>& grid_b,
             bool same_set, NeighborLists* out, Real margin = 0);
 
+  /// find with the margin into `candidates` and, in the same pass, the exact
+  /// lists (margin 0) into `exact`: the entries and order of find followed by
+  /// filter, in one pass over the grid. hb: the radii of the points of grid_b.
+  void find_with_exact(const VecArray<D>& xa, const std::vector<Real>& ha, const CellGrid<D>& grid_b,
+                       const std::vector<Real>& hb, bool same_set, Real margin, NeighborLists* candidates,
+                       NeighborLists* exact);
+
   /// Keeps the entries of `candidates` (points a against points b) with
   /// |x_a - x_b| < max(h_a, h_b), in their order.
   void filter(const NeighborLists& candidates, const VecArray<D>& xa, const std::vector<Real>& ha,

@@ -43,10 +43,9 @@ void update_neighbors(World<D>& w) {
     if (same_storage && c.uses > 0 && motion / Real(c.uses) > skin / 4) skin = 0;
     w.fluid_grid.build(f.x, f.h);
     if (skin > 0) {
-      w.search.find(f.x, f.h, w.fluid_grid, true, &c.fluid, skin);
-      w.search.find(f.x, f.h, w.boundary_grid, false, &c.boundary, skin);
-      w.search.filter(c.fluid, f.x, f.h, f.x, f.h, &w.fluid_neighbors);
-      w.search.filter(c.boundary, f.x, f.h, w.boundary.x, w.boundary.h, &w.boundary_neighbors);
+      w.search.find_with_exact(f.x, f.h, w.fluid_grid, f.h, true, skin, &c.fluid, &w.fluid_neighbors);
+      w.search.find_with_exact(f.x, f.h, w.boundary_grid, w.boundary.h, false, skin, &c.boundary,
+                               &w.boundary_neighbors);
     } else {
       w.search.find(f.x, f.h, w.fluid_grid, true, &w.fluid_neighbors);
       w.search.find(f.x, f.h, w.boundary_grid, false, &w.boundary_neighbors);
@@ -69,6 +68,7 @@ void compute_density(World<D>& w) {
   const std::ptrdiff_t n = std::ptrdiff_t(f.size());
   w.fluid_grad_factor.resize(w.fluid_neighbors.total());
   w.boundary_grad_factor.resize(w.boundary_neighbors.total());
+  w.boundary_gradient.resize(f.size());
   Real* const fluid_factor = w.fluid_grad_factor.data();
   Real* const boundary_factor = w.boundary_grad_factor.data();
 #pragma omp parallel for schedule(static)
@@ -86,14 +86,18 @@ void compute_density(World<D>& w) {
       fluid_factor[e] = r > 0 ? derivative / r : Real(0);
     }
     Real boundary = 0;
+    Vec<D> gradient = Vec<D>::Zero();  // sum_b V_b gradW_ib, see boundary_volume_gradient
     for (Index e = w.boundary_neighbors.offset[i]; e < w.boundary_neighbors.offset[i + 1]; ++e) {
       const Index k = w.boundary_neighbors.index[e];
-      const Real r = (xi - b.x[k]).norm();
+      const Vec<D> xib = xi - b.x[k];
+      const Real r = xib.norm();
       Real value, derivative;
       kernel.pair_value_and_derivative(r, ci, b.h[k], &value, &derivative);
       boundary += b.volume[k] * value;
       boundary_factor[e] = r > 0 ? derivative / r : Real(0);
+      gradient += (b.volume[k] * boundary_factor[e]) * xib;
     }
+    w.boundary_gradient[i] = gradient;
     f.rho[i] = rho + w.rest_density * boundary;
   }
 }

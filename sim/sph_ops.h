@@ -40,21 +40,14 @@ Real cfl_time_step(const World<D>& world, Real acoustic_speed, Real dt_limit);
 template <int D>
 void integrate_symplectic_euler(World<D>& world, Real dt);
 
-/// sum_b V_b gradW(x - x_b) over fluid particle i's boundary neighbours, with
-/// the pair kernel of h_i and h_b, in 1/m (m^D/m^(D+1)). Evaluated at `x`
-/// (x_i itself, or a predicted position for PCISPH). Every pressure solver's
-/// Akinci boundary term is rho0 * coefficient_i * this sum (single term, no
-/// pressure mirroring: see sim/solvers/wcsph/wcsph.h).
+/// sum_b V_b gradW(x_i - x_b) over fluid particle i's boundary neighbours, with
+/// the pair kernel of h_i and h_b, in 1/m (m^D/m^(D+1)), at the positions and
+/// h of the last compute_density, which cached it (World::boundary_gradient).
+/// Every pressure solver's Akinci boundary term is rho0 * coefficient_i * this
+/// sum (single term, no pressure mirroring: see sim/solvers/wcsph/wcsph.h).
 template <int D>
-Vec<D> boundary_volume_gradient(const World<D>& world, std::size_t i) {
-  Vec<D> sum = Vec<D>::Zero();
-  const Vec<D> xi = world.fluid.x[i];
-  const NeighborLists& nb = world.boundary_neighbors;
-  for (Index e = nb.offset[i]; e < nb.offset[i + 1]; ++e) {
-    const Index k = nb.index[e];
-    sum += (world.boundary.volume[k] * world.boundary_grad_factor[e]) * (xi - world.boundary.x[k]);
-  }
-  return sum;
+const Vec<D>& boundary_volume_gradient(const World<D>& world, std::size_t i) {
+  return world.boundary_gradient[i];
 }
 
 /// gradW_ij of the fluid pair at entry `it` of world.fluid_neighbors (a

@@ -60,6 +60,14 @@ struct World {
   /// compute_density fills them for the current positions and h, so that the
   /// force loops of a step need neither a square root nor a kernel evaluation.
   std::vector<Real> fluid_grad_factor, boundary_grad_factor;
+  /// sum_b V_b gradW_ib per fluid particle (1/m), the Akinci boundary gradient
+  /// (Akinci et al. 2012) that every pressure solver reads through
+  /// boundary_volume_gradient: compute_density fills it once per step, for the
+  /// current positions and h, instead of each force loop and solver iteration.
+  VecArray<D> boundary_gradient;
+  /// Scratch of the force loops, one value per fluid particle (kept from step
+  /// to step so that a step allocates nothing).
+  std::vector<Real> scratch;
   Real neighbor_search_s = 0;        ///< wall time spent in update_neighbors, accumulated, s
 
   /// Verlet candidate lists: pairs closer than max(h_i, h_j) + skin when they

@@ -85,7 +85,8 @@ int Dfsph<D>::solve(World<D>& w, Real dt, bool divergence) {
       v_[i] += dt * dv;
     }
   };
-  std::vector<Real> total(n, Real(0));  // kappa / rho, summed over the warm start and the iterations
+  std::vector<Real>& total = total_;  // kappa / rho, summed over the warm start and the iterations
+  total.assign(n, Real(0));
   compute_source(w, dt, divergence);
   // Warm start only where there is something to correct (as SPlisHSPlasH): a
   // last-step kappa re-applied to a particle that is no longer compressed

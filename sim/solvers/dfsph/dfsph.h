@@ -64,7 +64,7 @@ class Dfsph final : public Solver<D> {
   int last_density_iterations_ = 0, last_divergence_iterations_ = 0;
   // Scratch.
   VecArray<D> v_;
-  std::vector<Real> alpha_, kappa_, source_;
+  std::vector<Real> alpha_, kappa_, source_, total_;
   std::vector<Index> neighbor_count_;
 };
 

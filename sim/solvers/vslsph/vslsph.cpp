@@ -31,7 +31,8 @@ template <int D>
 void add_eq17_pressure_acceleration(World<D>& w) {
   FluidParticles<D>& f = w.fluid;
   const std::ptrdiff_t n = std::ptrdiff_t(f.size());
-  std::vector<Real> volume(f.size());
+  std::vector<Real>& volume = w.scratch;
+  volume.resize(f.size());
   const Real* fluid_factor = w.fluid_grad_factor.data();
 #pragma omp parallel for schedule(static)
   for (std::ptrdiff_t i = 0; i < n; ++i) volume[i] = f.mass[i] / f.rho[i];

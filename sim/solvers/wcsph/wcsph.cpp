@@ -117,7 +117,8 @@ template <int D>
 void add_pressure_acceleration(World<D>& w, const std::vector<Real>* boundary_term) {
   FluidParticles<D>& f = w.fluid;
   const std::ptrdiff_t n = std::ptrdiff_t(f.size());
-  std::vector<Real> dp(f.size());
+  std::vector<Real>& dp = w.scratch;
+  dp.resize(f.size());
 #pragma omp parallel for schedule(static)
   for (std::ptrdiff_t i = 0; i < n; ++i) dp[i] = f.p[i] / (f.rho[i] * f.rho[i]);
   // Kernel gradients come from the factors compute_density cached for this step.
