@@ -1,6 +1,9 @@
 // vslsph: scene file -> simulation -> particle frames -> surfaces -> renders -> video.
 #include <fmt/format.h>
 
+#include <unistd.h>
+
+#include <cstdlib>
 #include <exception>
 
 #include "apps/cli.h"
@@ -8,6 +11,14 @@
 
 int main(int argc, char** argv) {
   using namespace vslsph;
+  // Passive OpenMP waits unless the user chose a policy: threads spinning at
+  // barriers starve a loaded machine (a second job, a render-farm node). Beside
+  // other CPU-heavy jobs a VSLSPH step ran 2.8x faster passive than active
+  // (docs/benchmarks.md, issue 14). libgomp reads OMP_WAIT_POLICY when it is
+  // loaded, before main, so the process re-executes itself once with it set;
+  // if that fails it runs on with the runtime's default.
+  if (std::getenv("OMP_WAIT_POLICY") == nullptr && setenv("OMP_WAIT_POLICY", "PASSIVE", 1) == 0)
+    execv("/proc/self/exe", argv);
   CLI::App app{"vslsph: SPH fluid animation with variable smoothing length (VSLSPH, Li et al. 2023), "
                "baseline solvers, OpenVDB surfaces and headless rendering."};
   app.set_version_flag("--version", std::string("vslsph ") + VSLSPH_VERSION);
