@@ -18,6 +18,7 @@ void CellGrid<D>::build(const VecArray<D>& x, const std::vector<Real>& h, Real m
   max_h_ = 0;
   if (n == 0) {
     cell_start_.assign(2, 0);
+    near_max_h_.assign(1, Real(0));
     dims_.setOnes();
     return;
   }
@@ -64,12 +65,41 @@ void CellGrid<D>::build(const VecArray<D>& x, const std::vector<Real>& h, Real m
   for (std::size_t i = 0; i < n; ++i) ++cell_start_[cell_of_[i] + 1];
   for (std::size_t c = 0; c < cells; ++c) cell_start_[c + 1] += cell_start_[c];
   // Stable scatter: within a cell, particles keep their storage order.
-  std::vector<Index> fill(cell_start_.begin(), cell_start_.end() - 1);
-  for (std::size_t i = 0; i < n; ++i) sorted_[fill[cell_of_[i]]++] = Index(i);
+  fill_.assign(cell_start_.begin(), cell_start_.end() - 1);
+  for (std::size_t i = 0; i < n; ++i) sorted_[fill_[cell_of_[i]]++] = Index(i);
 #pragma omp parallel for schedule(static)
   for (std::size_t k = 0; k < n; ++k) {
     xs_[k] = x[sorted_[k]];
     hs_[k] = h[sorted_[k]];
+  }
+  // near_max_h_: the largest h per cell, then dilated by a separable max
+  // filter over +-R cells per axis, R covering max h plus a margin of up to
+  // 0.25 max h (the skin of update_neighbors is 0.15 max h).
+  near_margin_ = Real(0.25) * max_h;
+  const long R = long(std::floor((max_h + near_margin_) / cell_size_)) + 1;
+  near_max_h_.resize(cells);
+  const std::ptrdiff_t n_cells = std::ptrdiff_t(cells);
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t c = 0; c < n_cells; ++c) {
+    Real m = 0;
+    for (Index k = cell_start_[c]; k < cell_start_[c + 1]; ++k) m = std::max(m, hs_[k]);
+    near_max_h_[std::size_t(c)] = m;
+  }
+  dilate_scratch_.resize(cells);
+  std::size_t stride = 1;
+  for (int d = 0; d < D; ++d) {
+    const long dim = dims_[d];
+    const std::size_t s = stride;
+#pragma omp parallel for schedule(static)
+    for (std::ptrdiff_t c = 0; c < n_cells; ++c) {
+      const long k = long((std::size_t(c) / s) % std::size_t(dim));
+      const long a = std::max(0L, k - R), b = std::min(dim - 1, k + R);
+      Real m = 0;
+      for (long q = a; q <= b; ++q) m = std::max(m, near_max_h_[std::size_t(c) + std::size_t(q - k) * s]);
+      dilate_scratch_[std::size_t(c)] = m;
+    }
+    near_max_h_.swap(dilate_scratch_);
+    stride *= std::size_t(dim);
   }
 }
 
@@ -113,7 +143,70 @@ void build_lists(std::size_t n, std::vector<std::vector<Index>>* buffers, Neighb
   }
 }
 
+// build_lists with two outputs filled in the same pass: append2(i, buf0, buf1)
+// appends to both; buffers holds two per thread.
+template <typename Append>
+void build_lists2(std::size_t n, std::vector<std::vector<Index>>* buffers, NeighborLists* out0, NeighborLists* out1,
+                  Append&& append) {
+  NeighborLists* const outs[2] = {out0, out1};
+  for (NeighborLists* out : outs) out->offset.assign(n + 1, 0);
+  const int max_threads = omp_get_max_threads();
+  if (int(buffers->size()) < 2 * max_threads) buffers->resize(2 * std::size_t(max_threads));
+  int used_threads = 1;
+#pragma omp parallel
+  {
+    const int t = omp_get_thread_num();
+    const int nt = omp_get_num_threads();
+#pragma omp single
+    used_threads = nt;
+    const std::size_t begin = n * std::size_t(t) / std::size_t(nt);
+    const std::size_t end = n * std::size_t(t + 1) / std::size_t(nt);
+    std::vector<Index>& buf0 = (*buffers)[2 * std::size_t(t)];
+    std::vector<Index>& buf1 = (*buffers)[2 * std::size_t(t) + 1];
+    buf0.clear();
+    buf1.clear();
+    for (std::size_t i = begin; i < end; ++i) {
+      const std::size_t before0 = buf0.size(), before1 = buf1.size();
+      append(i, buf0, buf1);
+      out0->offset[i + 1] = Index(buf0.size() - before0);
+      out1->offset[i + 1] = Index(buf1.size() - before1);
+    }
+  }
+  for (NeighborLists* out : outs) {
+    for (std::size_t i = 0; i < n; ++i) out->offset[i + 1] += out->offset[i];
+    out->index.resize(out->offset[n]);
+  }
+  const std::ptrdiff_t parts = 2 * std::ptrdiff_t(used_threads);
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t p = 0; p < parts; ++p) {
+    const std::ptrdiff_t t = p / 2;
+    NeighborLists* out = outs[p % 2];
+    const std::size_t begin = n * std::size_t(t) / std::size_t(used_threads);
+    const std::vector<Index>& buf = (*buffers)[std::size_t(p)];
+    std::copy(buf.begin(), buf.end(), out->index.begin() + out->offset[begin]);
+  }
+}
+
 }  // namespace
+
+template <int D>
+void NeighborSearch<D>::find_with_exact(const VecArray<D>& xa, const std::vector<Real>& ha,
+                                        const CellGrid<D>& grid_b, const std::vector<Real>& hb, bool same_set,
+                                        Real margin, NeighborLists* candidates, NeighborLists* exact) {
+  build_lists2(xa.size(), &thread_buffers_, candidates, exact,
+               [&](std::size_t i, std::vector<Index>& cand, std::vector<Index>& near) {
+                 const Real hi = ha[i];
+                 grid_b.for_each_near(
+                     xa[i], hi,
+                     [&](Index j, const Vec<D>&, Real d2) {
+                       if (same_set && j == Index(i)) return;
+                       cand.push_back(j);
+                       const Real r = std::max(hi, hb[j]);
+                       if (d2 < r * r) near.push_back(j);
+                     },
+                     margin);
+               });
+}
 
 template <int D>
 void NeighborSearch<D>::find(const VecArray<D>& xa, const std::vector<Real>& ha, const CellGrid<D>& grid_b,
