@@ -19,6 +19,7 @@ void compute_gather_density(World<D>& w, GradHTerms* t) {
   t->other_factor.resize(pairs);
   t->boundary_factor.resize(wall_pairs);
   t->omega.resize(f.size());
+  w.boundary_gradient.resize(f.size());
   Real* const averaged = w.fluid_grad_factor.data();
   Real* const averaged_wall = w.boundary_grad_factor.data();
   Real* const own = t->own_factor.data();
@@ -51,9 +52,11 @@ void compute_gather_density(World<D>& w, GradHTerms* t) {
       averaged[e] = (f.h[j] == hi ? dwi : Real(0.5) * (dwi + dwj)) * inv_r;
     }
     Real wall = 0, dwall_dh = 0;
+    Vec<D> averaged_gradient = Vec<D>::Zero();  // World::boundary_gradient, as compute_density caches it
     for (Index e = w.boundary_neighbors.offset[i]; e < w.boundary_neighbors.offset[i + 1]; ++e) {
       const Index k = w.boundary_neighbors.index[e];
-      const Real r = (xi - b.x[k]).norm();
+      const Vec<D> xib = xi - b.x[k];
+      const Real r = xib.norm();
       Real wi, dwi;
       kernel.value_and_derivative(r, ci, &wi, &dwi);
       Real dwb = dwi;
@@ -66,7 +69,9 @@ void compute_gather_density(World<D>& w, GradHTerms* t) {
       const Real inv_r = r > 0 ? Real(1) / r : Real(0);
       own_wall[e] = dwi * inv_r;
       averaged_wall[e] = (b.h[k] == hi ? dwi : Real(0.5) * (dwi + dwb)) * inv_r;
+      averaged_gradient += (b.volume[k] * averaged_wall[e]) * xib;
     }
+    w.boundary_gradient[i] = averaged_gradient;
     f.rho[i] = rho + w.rest_density * wall;
     drho_dh = (drho_dh + w.rest_density * dwall_dh) / hi;
     t->omega[i] = std::max(Real(1) - t->dh_drho[i] * drho_dh, kMinOmega);

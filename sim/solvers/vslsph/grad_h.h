@@ -47,9 +47,10 @@ struct GradHTerms {
 inline constexpr Real kMinOmega = Real(0.2);
 
 /// Gathers rho_i with each particle's own h into world.fluid.rho and fills
-/// terms->omega and the factors. Also fills world.fluid_grad_factor and
-/// world.boundary_grad_factor with the averaged-kernel factors of Eq. 17, which
-/// the effects (viscosity, surface tension) read: one pass instead of two.
+/// terms->omega and the factors. Also fills world.fluid_grad_factor,
+/// world.boundary_grad_factor and world.boundary_gradient with the averaged-kernel
+/// values of Eq. 17, as compute_density does, which the effects (viscosity,
+/// surface tension) read: one pass instead of two.
 /// terms->dh_drho must be sized to the fluid.
 template <int D>
 void compute_gather_density(World<D>& world, GradHTerms* terms);
