@@ -308,6 +308,8 @@ FrameStats Simulation<D>::frame_stats(int frame, const FrameAccumulator& acc) co
     h_min = std::min(h_min, double(f.h[i]));
     h_max = std::max(h_max, double(f.h[i]));
     ke += 0.5 * f.mass[i] * f.v[i].squaredNorm();
+    for (int d = 0; d < D; ++d)
+      s.potential_energy -= double(f.mass[i]) * double(scene_.gravity[d]) * double(f.x[i][d] - scene_.domain.min[d]);
   }
   if (have_lists) {
     s.neighbors_mean = nb_sum / double(n);

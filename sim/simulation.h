@@ -47,6 +47,7 @@ struct FrameStats {
   long iteration_cap_hits = 0;                      ///< step attempts that stopped at the iteration cap
   long step_retries = 0;                            ///< steps retried at half the length after a cap hit
   std::vector<double> effect_s;                     ///< wall time per effect (world.effects order), s
+  double potential_energy = 0;                      ///< J (J/m in 2D): sum m (-g).(x - domain min)
 };
 
 /// Where the wall time of Simulation::step went, accumulated over the
