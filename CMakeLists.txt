@@ -30,6 +30,7 @@ include(VslsphDependencies)
 add_subdirectory(sim)
 add_subdirectory(surface)
 add_subdirectory(render)
+add_subdirectory(study)
 add_subdirectory(apps)
 
 if(VSLSPH_BUILD_TESTS)

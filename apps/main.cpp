@@ -21,6 +21,7 @@ int main(int argc, char** argv) {
       cli::add_preview_command(app),
       cli::add_video_command(app),
       cli::add_run_command(app),
+      cli::add_study_command(app),
   };
 
   try {

@@ -48,3 +48,6 @@ add_test(NAME dcc_blender_imports_and_renders_volume
                  --vslsph $<TARGET_FILE:vslsph> --scene ${PROJECT_SOURCE_DIR}/scenes/tests/dam_break_3d_tiny.json
                  --png ${PROJECT_SOURCE_DIR}/docs/img/blender_volume.png)
 set_tests_properties(dcc_blender_imports_and_renders_volume PROPERTIES LABELS dcc SKIP_RETURN_CODE 77 TIMEOUT 1800)
+# Studies (issue 11): front extraction and study-file checks (unit); the tiny study end to end (integration).
+vslsph_add_test_suite(study_tests study unit vslsph_study vslsph_sim)
+vslsph_add_test_suite(study_integration_tests study/integration integration vslsph_study vslsph_sim)
