@@ -58,6 +58,8 @@ def main():
         return 3
     table = read_csv(os.path.join(out, "table1.csv"))
     series = read_csv(os.path.join(out, "series.csv"))
+    cmap = plt.get_cmap("tab20")
+    color = {row["run"]: cmap(k % 20) for k, row in enumerate(table)}  # one colour per run in every plot
 
     # Fig. 4: neighbour-count variance over time.
     fig, ax = plt.subplots(figsize=(6.4, 3.6), dpi=100)
@@ -65,7 +67,8 @@ def main():
         pts = [(num(s["time"]), num(s["neighbors_var"])) for s in series if s["run"] == row["run"]]
         pts = [p for p in pts if p[0] is not None and p[1] is not None]
         if pts:
-            ax.plot(*zip(*pts), label=row["run"] + ("" if row["stable"] == "true" else " (unstable)"), lw=1.2)
+            ax.plot(*zip(*pts), label=row["run"] + ("" if row["stable"] == "true" else " (unstable)"), lw=1.2,
+                    color=color[row["run"]])
     ax.set_xlabel("t (s)")
     ax.set_ylabel("variance of neighbour count")
     ax.set_title("Neighbour-count variance (cf. Li et al. 2023, Fig. 4)")
@@ -86,7 +89,7 @@ def main():
             if c is None or e is None:
                 continue
             ok = row["stable"] == "true"
-            ax.scatter([c], [e * scale], marker="o" if ok else "x", s=28, color=None if ok else "red", zorder=3)
+            ax.scatter([c], [e * scale], marker="o" if ok else "x", s=28, color=color[row["run"]], zorder=3)
             ax.annotate(row["run"], (c, e * scale), fontsize=5, xytext=(3, 2), textcoords="offset points")
             if ok:
                 stable.append((c, e * scale))
@@ -115,7 +118,7 @@ def main():
             pts = [(num(s["front_T"]), num(s["front_Z"])) for s in series if s["run"] == row["run"]]
             pts = [p for p in pts if p[0] is not None and p[1] is not None]
             if pts:
-                ax.plot(*zip(*pts), lw=1, label=row["run"])
+                ax.plot(*zip(*pts), lw=1, label=row["run"], color=color[row["run"]])
         ax.set_xlabel("T = n t sqrt(g/a)")
         ax.set_ylabel("Z = x/a")
         ax.set_title("Surge front")

@@ -98,7 +98,7 @@ void summarize(const std::vector<FrameRow>& frames, double end_s, double fps, Ru
   r->iterations_mean = steps ? it / double(steps) : kNone;
   const double e0 = frames.front().kinetic_energy + frames.front().potential_energy;
   const double e1 = frames.back().kinetic_energy + frames.back().potential_energy;
-  r->energy_drift = e0 > 0 ? (e1 - e0) / e0 : kNone;
+  r->energy_drift = e0 > 0 && frames.size() >= 2 ? (e1 - e0) / e0 : kNone;  // one frame: no drift to measure
   if (!finite) {
     r->stable = false;
     if (r->reason.empty()) r->reason = "non-finite values in stats.csv";
@@ -117,7 +117,8 @@ void apply_speedups(std::vector<RunResult>& rows, const std::string& reference_m
           std::abs(ref.spec.particle_radius - r.spec.particle_radius) <= 1e-9 * r.spec.particle_radius &&
           std::isfinite(ref.wall_s_per_sim_s) && (std::isnan(best) || ref.wall_s_per_sim_s < best))
         best = ref.wall_s_per_sim_s;
-    r.speedup_vs_wcsph = std::isfinite(best) && r.wall_s_per_sim_s > 0 ? best / r.wall_s_per_sim_s : kNone;
+    // An unstable run has no speed to compare: it did not simulate the whole time.
+    r.speedup_vs_wcsph = r.stable && std::isfinite(best) && r.wall_s_per_sim_s > 0 ? best / r.wall_s_per_sim_s : kNone;
   }
 }
 

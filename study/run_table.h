@@ -48,7 +48,7 @@ void summarize(const std::vector<FrameRow>& frames, double end_s, double fps, Ru
 
 /// speedup_vs_wcsph of every run: the wall time per simulated second of the
 /// fastest stable run of `reference_method` at the same particle radius,
-/// divided by the run's own (NaN when there is no such reference).
+/// divided by the run's own (NaN when there is no such reference or the run is unstable).
 void apply_speedups(std::vector<RunResult>& rows, const std::string& reference_method);
 
 /// The table's column names in order (table1.csv's header).

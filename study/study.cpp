@@ -2,12 +2,15 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+
+#include <sys/wait.h>
 
 #include "render/image.h"
 #include "render/preview/preview_stage.h"
@@ -207,24 +210,27 @@ StudySummary run_study(const StudyDesc& study, const StudyOptions& options, Prog
     const double t_snap = std::isnan(study.snapshot_s) ? first.time.end_s / 2 : study.snapshot_s;
     const int frame = std::max(1, int(std::lround(t_snap * first.time.fps)));
     std::vector<std::pair<std::size_t, ParticleFrame>> snaps;
-    double nb_lo = 1e300, nb_hi = -1e300, rho_lo = 1e300, rho_hi = -1e300;
+    std::vector<float> nbs, rhos;
     for (std::size_t k = 0; k < results.size(); ++k) {
       const std::string vdb = frame_path((fs::path(summary.out_dir) / "runs" / results[k].spec.label / "particles")
                                              .string(), "particles", frame, "vdb");
       if (!fs::exists(vdb)) continue;
       ParticleFrame pf = read_particle_frame_vdb(vdb);
-      for (std::size_t i = 0; i < pf.size(); ++i) {
-        if (!pf.neighbors.empty()) {
-          nb_lo = std::min(nb_lo, double(pf.neighbors[i]));
-          nb_hi = std::max(nb_hi, double(pf.neighbors[i]));
-        }
-        if (!pf.density.empty() && std::isfinite(pf.density[i])) {
-          rho_lo = std::min(rho_lo, double(pf.density[i]));
-          rho_hi = std::max(rho_hi, double(pf.density[i]));
-        }
-      }
+      for (std::int32_t n : pf.neighbors) nbs.push_back(float(n));
+      for (float rho : pf.density)
+        if (std::isfinite(rho)) rhos.push_back(rho);
       snaps.emplace_back(k, std::move(pf));
     }
+    // One colour range for every run: the 0.5 % and 99.5 % quantiles over all runs' particles, so a few
+    // splash particles do not flatten the bulk's colours (the legend gives the range).
+    auto quantile = [](std::vector<float>& v, double q) {
+      if (v.empty()) return 0.0;
+      const std::size_t i = std::min(v.size() - 1, std::size_t(q * double(v.size() - 1) + 0.5));
+      std::nth_element(v.begin(), v.begin() + long(i), v.end());
+      return double(v[i]);
+    };
+    const double nb_lo = quantile(nbs, 0.005), nb_hi = quantile(nbs, 0.995);
+    const double rho_lo = quantile(rhos, 0.005), rho_hi = quantile(rhos, 0.995);
     try {
       for (const auto& [k, pf] : snaps) {
         for (const bool density : {false, true}) {
@@ -261,10 +267,12 @@ StudySummary run_study(const StudyDesc& study, const StudyOptions& options, Prog
     } else {
       const std::string cmd = python_interpreter() + " " + shell_quoted(script) + " " + shell_quoted(summary.out_dir);
       const int rc = std::system(cmd.c_str());
-      if (rc == 0)
+      const int status = WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+      if (status == 0)
         summary.plots_written = true;
       else
-        summary.warnings += fmt::format("plots not drawn: {} exited with status {} (the CSVs are written)\n", cmd, rc);
+        summary.warnings += fmt::format("plots not drawn: {} exited with status {}{} (the CSVs are written)\n", cmd,
+                                        status, status == 3 ? ": matplotlib is missing" : "");
     }
   }
   summary.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

@@ -154,10 +154,9 @@ StudyDesc load_study(const std::string& path) {
         d.kind = DtValue::kCfl;
       } else if (v[k] == "method") {
         d.kind = DtValue::kMethod;
-        for (const MethodDesc& m : s.methods)
-          if (std::isnan(m.dt_s))
-            axes.fail(fmt::format("dt[{}]", k), "\"method\" needs a \"dt\" in every method entry; \"" + m.label +
-                                                    "\" has none");
+        bool any = false;
+        for (const MethodDesc& m : s.methods) any = any || !std::isnan(m.dt_s);
+        if (!any) axes.fail(fmt::format("dt[{}]", k), "\"method\" needs a \"dt\" in at least one method entry");
       } else if (v[k].is_number()) {
         d.kind = DtValue::kFixed;
         d.s = positive_value(axes, "dt", k, v[k], "s, a fixed step");
@@ -235,7 +234,7 @@ std::vector<RunSpec> expand_runs(const StudyDesc& s) {
   const std::vector<double> tols = s.tolerances.empty() ? std::vector<double>{kNone} : s.tolerances;
   const std::vector<double> radii = s.radii.empty() ? std::vector<double>{kNone} : s.radii;
   std::vector<RunSpec> runs;
-  std::set<std::string> seen;
+  std::set<std::string> seen, scenes;
   for (const MethodDesc& m : s.methods)
     for (const DtValue& dt : dts)
       for (double cfl : cfls)
@@ -253,7 +252,10 @@ std::vector<RunSpec> expand_runs(const StudyDesc& s) {
               double fixed_dt = kNone;
               if (!s.dts.empty()) {
                 if (dt.kind == DtValue::kFixed) fixed_dt = dt.s;
-                if (dt.kind == DtValue::kMethod) fixed_dt = m.dt_s;
+                if (dt.kind == DtValue::kMethod) {
+                  if (std::isnan(m.dt_s)) continue;  // a method without its own step: its CFL run stands for it
+                  fixed_dt = m.dt_s;
+                }
                 run.dt_request = std::isnan(fixed_dt) ? "cfl" : number_text(fixed_dt);
                 label += "_dt" + run.dt_request;
                 if (!std::isnan(fixed_dt)) {
@@ -301,6 +303,7 @@ std::vector<RunSpec> expand_runs(const StudyDesc& s) {
               }
               run.label = sanitized(label);
               if (!seen.insert(run.label).second) continue;  // an axis that does not apply to this method
+              if (!scenes.insert(scene.dump()).second) continue;  // the same run as an earlier combination
               scene["name"] = run.label;
               run.scene = scene;
               try {

@@ -18,7 +18,7 @@ inline constexpr double kNone = std::numeric_limits<double>::quiet_NaN();
 struct MethodDesc {
   std::string label;         ///< run-name prefix, e.g. "vslsph_eq17"
   nlohmann::json solver;     ///< {"method": ..., parameters}
-  double dt_s = kNone;       ///< the method's own step, s ("dt": "method"; e.g. the paper's Table 1)
+  double dt_s = kNone;       ///< the method's own step, s ("dt": "method"; e.g. the paper's Table 1); none: no such run
 };
 
 /// One value of the "dt" axis: the scene's CFL step, a fixed step, or the method's own.
@@ -80,7 +80,9 @@ bool is_eos_method(const std::string& method);
 StudyDesc load_study(const std::string& path);
 
 /// Every combination of the axes in order (methods outermost), duplicates
-/// (an axis that does not apply to a method) dropped. Each run's scene is
+/// dropped: an axis that does not apply to a method, or a combination whose
+/// scene is the same as an earlier one's (e.g. two method entries with the
+/// same solver block at the CFL step). Each run's scene is
 /// parsed and its solver built once to validate it: a failure is an
 /// InputError naming the study file, the axes and the run.
 std::vector<RunSpec> expand_runs(const StudyDesc& study);

@@ -47,7 +47,7 @@ TEST(StudyDesc, UnknownAxisEmptySweepAndBadBaseSceneAreErrorsNamingTheField) {
   expect_input_error(R"({"scene": "base.json", "axes": {}, "extra": 1})", "extra", "");
   expect_input_error(R"({"scene": "base.json", "axes": {"method": ["nosuch"]}})", "axes", "unknown solver");
   expect_input_error(R"({"scene": "base.json", "axes": {"method": ["wcsph"], "dt": ["method"]}})", "axes.dt[0]",
-                     "\"dt\"");
+                     "at least one method");
 }
 
 TEST(StudyDesc, AxesExpandAndAnAxisThatDoesNotApplyIsNotRepeated) {
@@ -93,6 +93,26 @@ TEST(StudyDesc, TheDefaultSpeedOfSoundIsReported) {
   const auto runs = expand_runs(load_study(path));
   ASSERT_EQ(runs.size(), 1u);
   EXPECT_NEAR(runs[0].speed_of_sound, 10 * std::sqrt(2 * 9.81 * 0.4), 0.05);  // 10 sqrt(2 g H), m/s
+}
+
+}  // namespace
+}  // namespace vslsph::study
+
+namespace vslsph::study {
+namespace {
+
+TEST(StudyDesc, AMethodWithoutItsOwnStepHasOnlyItsCflRun) {
+  const std::string path = write_study("own", R"({"scene": "base.json", "axes": {"method": ["wcsph",
+      {"label": "dfsph", "solver": {"method": "dfsph"}, "dt": 1.5e-3},
+      {"label": "wcsph_soft", "solver": {"method": "wcsph", "speed_of_sound": 30}, "dt": 1e-3}], "dt": ["cfl", "method"]}})");
+  const auto runs = expand_runs(load_study(path));
+  // wcsph_soft at the CFL step is the same scene as wcsph_dtcfl: not run twice.
+  ASSERT_EQ(runs.size(), 4u);
+  EXPECT_EQ(runs[3].label, "wcsph_soft_dt0.001");
+  EXPECT_EQ(runs[0].label, "wcsph_dtcfl");
+  EXPECT_EQ(runs[1].label, "dfsph_dtcfl");
+  EXPECT_EQ(runs[2].label, "dfsph_dt0.0015");
+  EXPECT_EQ(runs[2].scene["time"]["dt_max"], 1.5e-3);
 }
 
 }  // namespace
