@@ -55,20 +55,25 @@ const ParticleFrame& bench_frame() {
 }
 
 /// state.range(0): voxel size as a per-mille of the particle radius;
-/// state.range(1): OpenVDB's Rmin in hundredths of a voxel (0: the scene's).
+/// state.range(1): OpenVDB's Rmin in hundredths of a voxel (0: the scene's);
+/// state.range(2): surface.method, 0 "spheres", 1 "density" (with the
+/// scene's other surface keys; the method's own defaults otherwise).
 /// At voxel = r the default spheres (1.24 r) are under the default Rmin of
 /// 1.5 voxels and are skipped (counted in too_small), hence the Rmin 1.0 run.
 void BM_SurfaceFrame(benchmark::State& state) {
   const Scene& scene = bench_scene();
   const ParticleFrame& frame = bench_frame();
-  const SurfaceParams surface_params = parse_surface_params(scene);
+  Scene method_scene = scene;
+  method_scene.json["surface"]["method"] = state.range(2) == 1 ? "density" : "spheres";
+  const SurfaceParams surface_params = parse_surface_params(method_scene);
   LevelSetParams params = surface_params.level_set;
   params.voxel_size_m = scene.particle_radius * double(state.range(0)) / 1000.0;
   if (state.range(1) > 0) params.min_radius_voxels = double(state.range(1)) / 100.0;
-  const std::string path =
-      (std::filesystem::temp_directory_path() /
-       ("vslsph_surface_bench_" + std::to_string(state.range(0)) + "_" + std::to_string(state.range(1)) + ".vdb"))
-          .string();
+  const std::string path = (std::filesystem::temp_directory_path() /
+                            ("vslsph_surface_bench_" + std::to_string(state.range(0)) + "_" +
+                             std::to_string(state.range(1)) + "_" + std::to_string(state.range(2)) + ".vdb"))
+                               .string();
+  RasterStats last;
   double raster_s = 0, filter_s = 0, write_s = 0;
   std::size_t voxels = 0, too_small = 0;
   for (auto _ : state) {
@@ -80,6 +85,7 @@ void BM_SurfaceFrame(benchmark::State& state) {
     filter_s += volume.stats().filter_s;
     voxels = volume.active_voxels();
     too_small = volume.stats().too_small;
+    last = volume.stats();
   }
   const double n = double(state.iterations());
   state.counters["particles"] = double(frame.size());
@@ -91,9 +97,26 @@ void BM_SurfaceFrame(benchmark::State& state) {
   state.counters["rasterise_ms"] = 1e3 * raster_s / n;
   state.counters["filter_ms"] = 1e3 * filter_s / n;
   state.counters["write_ms"] = 1e3 * write_s / n;
+  state.counters["total_ms"] = 1e3 * (raster_s + filter_s + write_s) / n;
+  if (state.range(2) == 1) {
+    state.counters["surface_blocks"] = double(last.surface_blocks);
+    state.counters["interior_blocks"] = double(last.interior_blocks);
+    state.counters["droplets"] = double(last.droplets);
+    state.counters["rebuild_ms"] = 1e3 * last.rebuild_s;
+    state.counters["droplets_ms"] = 1e3 * last.droplets_s;
+  }
   std::filesystem::remove(path);
 }
-BENCHMARK(BM_SurfaceFrame)->Args({1000, 0})->Args({1000, 100})->Args({500, 0})->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
+// The spheres runs are the "before" of docs/benchmarks.md, the density runs the "after" (one run, one frame).
+BENCHMARK(BM_SurfaceFrame)
+    ->Args({1000, 0, 0})
+    ->Args({1000, 100, 0})
+    ->Args({500, 0, 0})
+    ->Args({1000, 0, 1})
+    ->Args({500, 0, 1})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->Iterations(3);
 
 }  // namespace
 

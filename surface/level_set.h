@@ -58,6 +58,15 @@ struct LevelSetParams {
   enum class Method { kSpheres, kDensity };
   Method method = Method::kSpheres;
   double iso_fraction = 0.5;        ///< kDensity: iso value of C, in (0, 1)
+  /// kDensity: C is evaluated voxel by voxel only in the blocks whose coarse
+  /// samples are not all above iso + margin (interior) or all below
+  /// iso - margin (nothing), surface/colour_field.h. >= 1: every block.
+  double density_margin = 0.4;
+  /// kDensity: a lone particle or a filament has C < iso (a lone particle's
+  /// peak is 1 / pi) and would vanish, so every particle whose ball of this
+  /// radius (m) pokes out of the colour-field surface (by more than a tenth
+  /// of the radius) adds that ball (a CSG union). 0: no droplets.
+  double droplet_radius_m = 0;
   double voxel_size_m = 0.01;       ///< fixed for a whole sequence
   double radius_scale = 1.0;        ///< sphere radius = radius_scale * pscale
   double half_width_voxels = 3.0;   ///< narrow-band half width (OpenVDB's default)
@@ -85,6 +94,9 @@ struct RasterStats {
                                ///< test); density: support h_i under one voxel (may touch no voxel)
   double min_sphere_radius_m = 0, max_sphere_radius_m = 0;  ///< over all particles, m
   double rasterise_s = 0, filter_s = 0;                     ///< wall time, s
+  std::size_t surface_blocks = 0, interior_blocks = 0;      ///< density: 8^3 blocks evaluated / filled
+  std::size_t droplets = 0;                                 ///< density: balls added (droplet_radius_m)
+  double rebuild_s = 0, droplets_s = 0;  ///< density: of rasterise_s, levelSetRebuild and the droplets, s
 };
 
 /// A finished surface: the level set "surface" and optionally "vel". Opaque:

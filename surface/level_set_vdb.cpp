@@ -5,12 +5,13 @@
 #include <openvdb/openvdb.h>
 #include <openvdb/tools/Composite.h>
 #include <openvdb/tools/Interpolation.h>
-#include <openvdb/tools/LevelSetRebuild.h>
+#include <openvdb/tools/ChangeBackground.h>
 #include <openvdb/tools/LevelSetFilter.h>
 #include <openvdb/tools/LevelSetMeasure.h>
 #include <openvdb/tools/ParticlesToLevelSet.h>
 #include <openvdb/tools/Prune.h>
 #include <openvdb/tools/VolumeToMesh.h>
+#include <openvdb/tree/LeafManager.h>
 
 #include <algorithm>
 #include <chrono>
@@ -21,10 +22,10 @@
 #include <stdexcept>
 
 #include <tbb/blocked_range.h>
-#include <tbb/parallel_reduce.h>
+#include <tbb/parallel_for.h>
 
 #include "sim/io/atomic_file.h"
-#include "sim/kernels.h"
+#include "surface/colour_field.h"
 #include "surface/level_set.h"
 
 namespace vslsph {
@@ -104,76 +105,165 @@ FloatGrid::Ptr apply_filters(FloatGrid::Ptr grid, const std::vector<FilterStep>&
   return grid;
 }
 
-// Splats C = sum_j V_j W(|x - x_j|, h_j) (and sum_j V_j W v_j) onto the voxel
-// centres, one pair of grids per TBB task, summed when tasks join.
-struct ColourSplat {
-  const ParticleFrame* f;
-  double dx;
-  bool with_velocity;
-  FloatGrid::Ptr c = FloatGrid::create(0.f);
-  Vec3SGrid::Ptr cv = Vec3SGrid::create(Vec3s(0.f));
-
-  ColourSplat(const ParticleFrame* frame, double voxel, bool vel) : f(frame), dx(voxel), with_velocity(vel) {}
-  ColourSplat(ColourSplat& o, tbb::split) : f(o.f), dx(o.dx), with_velocity(o.with_velocity) {}
-
-  void operator()(const tbb::blocked_range<std::size_t>& range) {
-    const Kernel<3> kernel(KernelKind::kCubicSpline);
-    auto acc = c->getAccessor();
-    auto vacc = cv->getAccessor();
-    for (std::size_t n = range.begin(); n != range.end(); ++n) {
-      const double h = f->h[n], volume = std::pow(2.0 * double(f->pscale[n]), 3);
-      const auto& x = f->position[n];
-      const double xi[3] = {x[0] / dx, x[1] / dx, x[2] / dx}, hi = h / dx;
-      const Vec3s v = f->velocity.empty() ? Vec3s(0.f) : Vec3s(f->velocity[n][0], f->velocity[n][1], f->velocity[n][2]);
-      openvdb::Coord lo, up;
-      for (int d = 0; d < 3; ++d) {
-        lo[d] = int(std::ceil(xi[d] - hi));
-        up[d] = int(std::floor(xi[d] + hi));
-      }
-      for (int i = lo[0]; i <= up[0]; ++i)
-        for (int j = lo[1]; j <= up[1]; ++j)
-          for (int k = lo[2]; k <= up[2]; ++k) {
-            const double a = i - xi[0], b = j - xi[1], e = k - xi[2];
-            const double r2 = a * a + b * b + e * e;
-            if (r2 >= hi * hi) continue;
-            const float w = float(volume * kernel.value(std::sqrt(r2) * dx, h));
-            const openvdb::Coord ijk(i, j, k);
-            acc.setValue(ijk, acc.getValue(ijk) + w);
-            if (with_velocity) vacc.setValue(ijk, vacc.getValue(ijk) + w * v);
-          }
+// A subset of a frame's particles as balls of one radius, for
+// ParticlesToLevelSet (the density method's droplets).
+class DropletParticles {
+ public:
+  using PosType = Vec3R;
+  DropletParticles(const ParticleFrame& frame, const std::vector<std::size_t>& index, double radius_m)
+      : f_(frame), index_(index), radius_(radius_m) {}
+  std::size_t size() const { return index_.size(); }
+  void getPos(std::size_t n, Vec3R& xyz) const {
+    const auto& p = f_.position[index_[n]];
+    xyz = Vec3R(p[0], p[1], p[2]);
+  }
+  void getPosRad(std::size_t n, Vec3R& xyz, openvdb::Real& radius) const {
+    getPos(n, xyz);
+    radius = radius_;
+  }
+  void getAtt(std::size_t n, Vec3s& att) const {
+    if (f_.velocity.empty()) {
+      att = Vec3s(0.f);
+    } else {
+      const auto& v = f_.velocity[index_[n]];
+      att = Vec3s(v[0], v[1], v[2]);
     }
   }
-  void join(ColourSplat& o) {
-    openvdb::tools::compSum(c->tree(), o.c->tree());
-    if (with_velocity) openvdb::tools::compSum(cv->tree(), o.cv->tree());
-  }
+
+ private:
+  const ParticleFrame& f_;
+  const std::vector<std::size_t>& index_;
+  double radius_;
 };
 
-// The density method (LevelSetParams::kDensity): the colour field, its iso
-// surface rebuilt as a narrow-band signed distance (levelSetRebuild meshes
-// iso - C at 0 and re-rasterises the mesh), and the SPH-averaged velocity
-// sum_j V_j W v_j / C on the colour field's support.
-FloatGrid::Ptr density_level_set(const ParticleFrame& frame, const LevelSetParams& params, Vec3SGrid::Ptr* vel) {
+// The density method (LevelSetParams::kDensity): iso - C in the surface
+// blocks of surface/colour_field.h (one OpenVDB leaf each, built in
+// parallel), iso - 1 as inactive tiles in the interior blocks; from it a
+// first-order narrow-band signed distance (below; tools::levelSetRebuild,
+// which meshes and re-rasterises, was 20x slower on 131k particles); the
+// SPH-averaged velocity sum_j V_j W v_j / C in the surface blocks; then the
+// droplets.
+FloatGrid::Ptr density_level_set(const ParticleFrame& frame, const LevelSetParams& params, Vec3SGrid::Ptr* vel,
+                                 RasterStats* stats) {
+  using FloatLeaf = FloatGrid::TreeType::LeafNodeType;
+  using VecLeaf = Vec3SGrid::TreeType::LeafNodeType;
   const double dx = params.voxel_size_m;
-  ColourSplat splat(&frame, dx, vel != nullptr);
-  tbb::parallel_reduce(tbb::blocked_range<std::size_t>(0, frame.size(), 256), splat);
-  const auto xf = openvdb::math::Transform::createLinearTransform(dx);
-  FloatGrid::Ptr c = splat.c;
-  c->setTransform(xf);
-  if (vel) {
-    auto cacc = c->getConstAccessor();
-    for (auto it = splat.cv->tree().beginValueOn(); it; ++it) {
-      const float w = cacc.getValue(it.getCoord());
-      it.setValue(w > 0 ? *it / w : Vec3s(0.f));
-    }
-    splat.cv->setTransform(xf->copy());
-    *vel = splat.cv;
-  }
   const float iso = float(params.iso_fraction);
-  for (auto it = c->tree().beginValueOn(); it; ++it) it.setValue(iso - *it);
-  openvdb::tools::changeBackground(c->tree(), iso);
-  const float hw = float(params.half_width_voxels);
-  FloatGrid::Ptr sdf = openvdb::tools::levelSetRebuild(*c, 0.f, hw, hw, xf.get());
+  const ColourField field(frame, dx);
+  const auto& blocks = field.blocks();
+  std::vector<ColourField::BlockKind> kind(blocks.size());
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, blocks.size(), 64), [&](const auto& r) {
+    for (std::size_t b = r.begin(); b != r.end(); ++b)
+      kind[b] = field.classify(blocks[b], params.iso_fraction, params.density_margin);
+  });
+  std::vector<std::size_t> surface_blocks;
+  const auto xf = openvdb::math::Transform::createLinearTransform(dx);
+  FloatGrid::Ptr c = FloatGrid::create(iso);
+  c->setTransform(xf);
+  for (std::size_t b = 0; b < blocks.size(); ++b) {
+    if (kind[b] == ColourField::BlockKind::kSurface) surface_blocks.push_back(b);
+    if (kind[b] == ColourField::BlockKind::kInterior) {
+      c->tree().addTile(1, openvdb::Coord(blocks[b][0], blocks[b][1], blocks[b][2]), iso - 1.f, false);
+      ++stats->interior_blocks;
+    }
+  }
+  stats->surface_blocks = surface_blocks.size();
+  std::vector<FloatLeaf*> leaves(surface_blocks.size(), nullptr);
+  std::vector<VecLeaf*> vleaves(vel ? surface_blocks.size() : 0, nullptr);
+  constexpr int kVoxels = FloatLeaf::SIZE;
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, surface_blocks.size(), 4), [&](const auto& r) {
+    std::vector<float> cb(kVoxels), cvb(vel ? 3 * kVoxels : 0);
+    for (std::size_t s = r.begin(); s != r.end(); ++s) {
+      const auto& o = blocks[surface_blocks[s]];
+      field.evaluate(o, cb.data(), vel ? cvb.data() : nullptr);
+      const openvdb::Coord origin(o[0], o[1], o[2]);
+      auto* leaf = new FloatLeaf(origin, iso, true);
+      for (int n = 0; n < kVoxels; ++n) leaf->setValueOnly(openvdb::Index(n), iso - cb[n]);
+      leaves[s] = leaf;
+      if (vel) {
+        auto* vleaf = new VecLeaf(origin, Vec3s(0.f), false);
+        for (int n = 0; n < kVoxels; ++n)
+          if (cb[n] > 0)
+            vleaf->setValueOn(openvdb::Index(n),
+                              Vec3s(cvb[3 * n] / cb[n], cvb[3 * n + 1] / cb[n], cvb[3 * n + 2] / cb[n]));
+        vleaves[s] = vleaf;
+      }
+    }
+  });
+  for (FloatLeaf* leaf : leaves) c->tree().addLeaf(leaf);
+  if (vel) {
+    *vel = Vec3SGrid::create(Vec3s(0.f));
+    (*vel)->setTransform(xf->copy());
+    for (VecLeaf* leaf : vleaves) (*vel)->tree().addLeaf(leaf);
+  }
+  const float hw = float(params.half_width_voxels), band_m = hw * float(dx);
+  auto t0 = std::chrono::steady_clock::now();
+  // Signed distance to first order, phi = (iso - C) / |grad C| (central
+  // differences; interior tiles read C = 1, the background C = 0), kept where
+  // |phi| < the band and +/- band elsewhere; the zero crossings are C's.
+  FloatGrid::Ptr sdf = c->deepCopy();
+  openvdb::tree::LeafManager<FloatGrid::TreeType> leaf_manager(sdf->tree());
+  leaf_manager.foreach([&](FloatLeaf& leaf, std::size_t) {
+    auto acc = c->getConstAccessor();
+    const float inv_2dx = float(0.5 / dx);
+    for (auto it = leaf.beginValueAll(); it; ++it) {
+      const openvdb::Coord ijk = it.getCoord();
+      const float v = acc.getValue(ijk);
+      float g2 = 0;
+      for (int d = 0; d < 3; ++d) {
+        openvdb::Coord a = ijk, b = ijk;
+        a[d] += 1;
+        b[d] -= 1;
+        const float g = (acc.getValue(a) - acc.getValue(b)) * inv_2dx;
+        g2 += g * g;
+      }
+      const float phi = g2 > 0 ? v / std::sqrt(g2) : (v < 0 ? -band_m : band_m);
+      if (std::abs(phi) < band_m) {
+        it.setValue(phi);
+        it.setValueOn();
+      } else {
+        it.setValue(phi < 0 ? -band_m : band_m);
+        it.setValueOff();
+      }
+    }
+  });
+  openvdb::tools::changeLevelSetBackground(sdf->tree(), band_m);
+  openvdb::tools::pruneLevelSet(sdf->tree());
+  stats->rebuild_s = seconds_since(t0);
+  if (!(params.droplet_radius_m > 0)) return sdf;
+  t0 = std::chrono::steady_clock::now();
+
+  // Droplets: the particles whose ball pokes out of the colour-field surface
+  // by more than a tenth of its radius (smaller bumps are not worth a ball).
+  const double rd = params.droplet_radius_m;
+  std::vector<std::size_t> drops;
+  {
+    openvdb::tools::GridSampler<FloatGrid, openvdb::tools::BoxSampler> sampler(*sdf);
+    for (std::size_t i = 0; i < frame.size(); ++i) {
+      const auto& p = frame.position[i];
+      if (sampler.wsSample(Vec3R(p[0], p[1], p[2])) > -0.9 * rd) drops.push_back(i);
+    }
+  }
+  stats->droplets = drops.size();
+  if (drops.empty()) {
+    stats->droplets_s = seconds_since(t0);
+    return sdf;
+  }
+  FloatGrid::Ptr balls = openvdb::createLevelSet<FloatGrid>(dx, hw);
+  balls->setTransform(sdf->transform().copy());
+  const DropletParticles particles(frame, drops, rd);
+  openvdb::tools::ParticlesToLevelSet<FloatGrid, Vec3s> raster(*balls);
+  raster.setRmin(1e-6);
+  raster.rasterizeSpheres(particles);
+  raster.finalize(true);
+  if (vel) {
+    // Velocities of the balls where the colour field left none.
+    auto vacc = (*vel)->getAccessor();
+    for (auto it = raster.attributeGrid()->cbeginValueOn(); it; ++it)
+      if (!vacc.isValueOn(it.getCoord())) vacc.setValueOn(it.getCoord(), *it);
+  }
+  openvdb::tools::csgUnion(*sdf, *balls);
+  stats->droplets_s = seconds_since(t0);
   return sdf;
 }
 
@@ -350,7 +440,7 @@ SurfaceVolume build_surface(const ParticleFrame& frame, const LevelSetParams& pa
     ++first_filter;
   }
   if (density && frame.size() > 0) {
-    impl->surface = density_level_set(frame, params, params.velocity ? &impl->vel : nullptr);
+    impl->surface = density_level_set(frame, params, params.velocity ? &impl->vel : nullptr, &stats);
   } else if (frame.size() > 0) {
     FrameParticles particles(frame, params.radius_scale, grow_m, rmin_m);
     if (params.velocity) {

@@ -7,6 +7,8 @@ namespace vslsph {
 // (6 / pi)^(1/3): the sphere with the volume (2 pscale)^3 of the particle's lattice cell.
 double default_radius_scale() { return 1.2407009817988; }
 
+double default_droplet_radii() { return 1.0; }
+
 std::vector<FilterStep> default_filters(double r) {
   FilterStep dilate;
   dilate.kind = FilterStep::Kind::kDilate;
@@ -59,7 +61,13 @@ SurfaceParams parse_surface_params(const Scene& scene) {
   if (p.method == "density") {
     p.level_set.method = LevelSetParams::Method::kDensity;
     p.level_set.filters.clear();  // the colour field is smooth already; "filters" may add some
+    p.level_set.droplet_radius_m = default_droplet_radii() * r;
   }
+  p.level_set.droplet_radius_m = s.positive("droplet_radius", p.level_set.droplet_radius_m / r, true) * r;
+  if (p.level_set.droplet_radius_m > 4 * r)
+    s.fail("droplet_radius", "expected the droplet ball radius in particle radii, a number in [0, 4]");
+  if (p.level_set.droplet_radius_m > 0 && p.method != "density")
+    s.fail("droplet_radius", "only the \"density\" method has droplets (the spheres method draws every particle)");
   p.level_set.iso_fraction = s.number("iso", p.level_set.iso_fraction);
   if (!(p.level_set.iso_fraction > 0 && p.level_set.iso_fraction < 1))
     s.fail("iso", "expected the colour-field iso value, a number in (0, 1)");

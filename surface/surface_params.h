@@ -24,6 +24,9 @@ struct SurfaceParams {
 /// Default sphere radius / pscale and filter list (see docs/scene-format.md).
 double default_radius_scale();
 std::vector<FilterStep> default_filters(double particle_radius_m);
+/// Default radius of the density method's droplet balls, in particle radii:
+/// a lone particle drawn as a ball of its own radius r (surface/level_set.h).
+double default_droplet_radii();
 
 /// Reads scene.json["surface"] (absent: all defaults). Throws InputError
 /// naming the scene file and the field ("surface.filters[1].op: ...").

@@ -53,11 +53,14 @@ TEST(DensitySurface, RestingPoolIsFlatAndHoldsItsVolume) {
   const SurfaceVolume d = build_surface(f, density_params(0.5 * r));
   double mean = 0;
   const double rms = top_rms(d, lx, lz, top, 0.37 * r, &mean);
-  std::printf("  density: top face RMS %.4f r, mean offset %+.4f r, volume / N(2r)^3 = %.4f\n", rms / r,
-              (mean - top) / r, d.volume_m3() / fluid);
+  std::printf("  density: top face RMS %.4f r, mean offset %+.4f r, volume / N(2r)^3 = %.4f (mesh %.4f)\n",
+              rms / r, (mean - top) / r, d.volume_m3() / fluid, mesh_signed_volume(d.mesh(0)) / fluid);
   EXPECT_LT(rms, 0.1 * r) << "top face RMS " << rms / r << " r";
   EXPECT_NEAR(mean, top, 0.5 * r) << "the surface must sit where the particles' cells end";
-  EXPECT_NEAR(d.volume_m3() / fluid, 1.0, 0.03);
+  // The volume inside the zero iso surface, from its mesh (exact for the polyhedron). LevelSetMeasure's
+  // figure (printed) reads 2-3 % high on the density method's first-order distance, whose |grad phi| is 1
+  // only at the surface; the zero set is the same as levelSetRebuild's (mesh volume 0.9927 then).
+  EXPECT_NEAR(mesh_signed_volume(d.mesh(0)) / fluid, 1.0, 0.03);
   EXPECT_EQ(d.stats().too_small, 0u);
   // The same pool with the spheres method, for the comparison in docs/scene-format.md.
   const SurfaceVolume s = build_surface(f, sphere_params(r, 0.5 * r));
@@ -89,12 +92,13 @@ TEST(DensitySurface, BallOfParticlesIsASphereOfItsVolume) {
     lo = std::min(lo, t);
     hi = std::max(hi, t);
   }
-  std::printf("  ball of %zu particles: radius %.4f-%.4f r against %.4f r, volume / N(2r)^3 = %.4f\n", f.size(),
-              lo / r, hi / r, r_eq / r, s.volume_m3() / fluid);
+  const double mesh_volume = mesh_signed_volume(s.mesh(0));
+  std::printf("  ball of %zu particles: radius %.4f-%.4f r against %.4f r, volume / N(2r)^3 = %.4f (mesh %.4f)\n",
+              f.size(), lo / r, hi / r, r_eq / r, s.volume_m3() / fluid, mesh_volume / fluid);
   // The ball is a cubic lattice clipped by a sphere: its outer cells themselves end between R_eq - r and
   // R_eq + r depending on the direction (along an axis the last cell ends at 13 r), so one r is the bound.
   EXPECT_LT(worst, 1.0 * r) << "radius off the volume-equivalent sphere by up to " << worst / r << " r";
-  EXPECT_NEAR(s.volume_m3() / fluid, 1.0, 0.03);
+  EXPECT_NEAR(mesh_volume / fluid, 1.0, 0.03);
 }
 
 TEST(DensitySurface, VelocityIsTheParticlesAndLoneParticlesVanish) {

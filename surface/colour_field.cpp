@@ -1,0 +1,220 @@
+#include "surface/colour_field.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace vslsph {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr int kCoarse = 4;                       // coarse lattice spacing, voxels
+constexpr std::size_t kMaxDense = std::size_t(1) << 26;
+
+int floor_div(int a, int b) { return a >= 0 ? a / b : -((-a + b - 1) / b); }
+
+// The cubic spline's shape, W(r, h) = 8 / (pi h^3) * shape(r / h) (sim/kernels.h).
+inline float spline_shape(float q) {
+  if (q <= 0.5f) return 6.f * q * q * (q - 1.f) + 1.f;
+  const float f = 1.f - q;
+  return 2.f * f * f * f;
+}
+
+// The same for q in [0, 1] without a branch (both pieces, then a select), clamped at q = 1.
+inline float spline_shape_branchless(float q) {
+  q = std::min(q, 1.f);
+  const float f = 1.f - q, inner = 6.f * q * q * (q - 1.f) + 1.f, outer = 2.f * f * f * f;
+  return q <= 0.5f ? inner : outer;
+}
+
+std::size_t dense_size(const std::array<int, 3>& n, const char* what) {
+  const std::size_t s = std::size_t(n[0]) * std::size_t(n[1]) * std::size_t(n[2]);
+  if (s > kMaxDense)
+    throw std::runtime_error(std::string("colour field: the particles spread over ") + std::to_string(n[0]) + " x " +
+                             std::to_string(n[1]) + " x " + std::to_string(n[2]) + " " + what +
+                             " (more than 2^26): a particle far from the others, or a voxel far too small");
+  return s;
+}
+
+}  // namespace
+
+ColourField::ColourField(const ParticleFrame& f, double voxel_m) : voxel_m_(voxel_m) {
+  const std::size_t n = f.size();
+  if (n == 0) return;
+  if (f.h.size() != n || f.pscale.size() != n)
+    throw std::runtime_error("colour field: the particle frame needs the h and pscale attributes");
+  std::vector<Particle> raw(n);
+  float hmax = 0;
+  std::array<int, 3> lo = {1 << 30, 1 << 30, 1 << 30}, hi = {-(1 << 30), -(1 << 30), -(1 << 30)};
+  std::vector<std::array<int, 3>> home(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    Particle& p = raw[i];
+    for (int d = 0; d < 3; ++d) p.x[d] = float(f.position[i][d] / voxel_m);
+    const double h = f.h[i], volume = std::pow(2.0 * double(f.pscale[i]), 3);
+    p.h = float(h / voxel_m);
+    p.scale = float(volume * 8.0 / (kPi * h * h * h));
+    for (int d = 0; d < 3; ++d) p.v[d] = f.velocity.empty() ? 0.f : f.velocity[i][d];
+    hmax = std::max(hmax, p.h);
+    for (int d = 0; d < 3; ++d) {
+      home[i][d] = int(std::floor(p.x[d] / float(kBlock)));
+      lo[d] = std::min(lo[d], home[i][d]);
+      hi[d] = std::max(hi[d], home[i][d]);
+    }
+  }
+  reach_bins_ = int(std::ceil(hmax / float(kBlock)));
+  for (int d = 0; d < 3; ++d) {
+    bin_lo_[d] = lo[d];
+    bin_n_[d] = hi[d] - lo[d] + 1;
+  }
+  const std::size_t bins = dense_size(bin_n_, "blocks");
+  // Counting sort by home bin: the particles of one bin are contiguous.
+  bin_start_.assign(bins + 1, 0);
+  std::vector<std::size_t> bin_of(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    bin_of[i] = bin_index(home[i][0], home[i][1], home[i][2]);
+    ++bin_start_[bin_of[i] + 1];
+  }
+  for (std::size_t b = 0; b < bins; ++b) bin_start_[b + 1] += bin_start_[b];
+  particles_.resize(n);
+  std::vector<std::uint32_t> fill(bin_start_.begin(), bin_start_.end() - 1);
+  for (std::size_t i = 0; i < n; ++i) particles_[fill[bin_of[i]]++] = raw[i];
+
+  // Coarse C on the lattice points 4 voxels apart, and the blocks the supports touch.
+  const int hreach = int(std::ceil(hmax)) + 1;
+  for (int d = 0; d < 3; ++d) {
+    coarse_lo_[d] = floor_div(lo[d] * kBlock - hreach, kCoarse);
+    coarse_n_[d] = floor_div((hi[d] + 1) * kBlock + hreach, kCoarse) - coarse_lo_[d] + 1;
+  }
+  coarse_.assign(dense_size(coarse_n_, "coarse samples"), 0.f);
+  std::array<int, 3> mark_lo, mark_n;
+  for (int d = 0; d < 3; ++d) {
+    mark_lo[d] = lo[d] - reach_bins_;
+    mark_n[d] = bin_n_[d] + 2 * reach_bins_;
+  }
+  std::vector<std::uint8_t> mark(dense_size(mark_n, "blocks"), 0);
+  for (const Particle& p : particles_) {
+    int c0[3], c1[3], b0[3], b1[3];
+    for (int d = 0; d < 3; ++d) {
+      c0[d] = int(std::ceil((p.x[d] - p.h) / kCoarse)) - coarse_lo_[d];
+      c1[d] = int(std::floor((p.x[d] + p.h) / kCoarse)) - coarse_lo_[d];
+      b0[d] = floor_div(int(std::ceil(p.x[d] - p.h)), kBlock) - mark_lo[d];
+      b1[d] = floor_div(int(std::floor(p.x[d] + p.h)), kBlock) - mark_lo[d];
+    }
+    const float inv_h = 1.f / p.h;
+    for (int i = c0[0]; i <= c1[0]; ++i)
+      for (int j = c0[1]; j <= c1[1]; ++j)
+        for (int k = c0[2]; k <= c1[2]; ++k) {
+          const float a = float((i + coarse_lo_[0]) * kCoarse) - p.x[0];
+          const float b = float((j + coarse_lo_[1]) * kCoarse) - p.x[1];
+          const float e = float((k + coarse_lo_[2]) * kCoarse) - p.x[2];
+          const float q = std::sqrt(a * a + b * b + e * e) * inv_h;
+          if (q < 1.f)
+            coarse_[(std::size_t(k) * coarse_n_[1] + std::size_t(j)) * coarse_n_[0] + std::size_t(i)] +=
+                p.scale * spline_shape(q);
+        }
+    for (int i = b0[0]; i <= b1[0]; ++i)
+      for (int j = b0[1]; j <= b1[1]; ++j)
+        for (int k = b0[2]; k <= b1[2]; ++k)
+          mark[(std::size_t(k) * mark_n[1] + std::size_t(j)) * mark_n[0] + std::size_t(i)] = 1;
+  }
+  for (int k = 0; k < mark_n[2]; ++k)
+    for (int j = 0; j < mark_n[1]; ++j)
+      for (int i = 0; i < mark_n[0]; ++i)
+        if (mark[(std::size_t(k) * mark_n[1] + std::size_t(j)) * mark_n[0] + std::size_t(i)])
+          blocks_.push_back({(i + mark_lo[0]) * kBlock, (j + mark_lo[1]) * kBlock, (k + mark_lo[2]) * kBlock});
+}
+
+std::size_t ColourField::bin_index(int bx, int by, int bz) const {
+  return (std::size_t(bz - bin_lo_[2]) * std::size_t(bin_n_[1]) + std::size_t(by - bin_lo_[1])) *
+             std::size_t(bin_n_[0]) +
+         std::size_t(bx - bin_lo_[0]);
+}
+
+ColourField::BlockKind ColourField::classify(const std::array<int, 3>& o, double iso, double margin) const {
+  float lo = 1e30f, hi = -1e30f;
+  for (int a = 0; a <= 2; ++a)
+    for (int b = 0; b <= 2; ++b)
+      for (int e = 0; e <= 2; ++e) {
+        const int i = o[0] / kCoarse + a - coarse_lo_[0], j = o[1] / kCoarse + b - coarse_lo_[1],
+                  k = o[2] / kCoarse + e - coarse_lo_[2];
+        float c = 0;
+        if (i >= 0 && j >= 0 && k >= 0 && i < coarse_n_[0] && j < coarse_n_[1] && k < coarse_n_[2])
+          c = coarse_[(std::size_t(k) * coarse_n_[1] + std::size_t(j)) * coarse_n_[0] + std::size_t(i)];
+        lo = std::min(lo, c);
+        hi = std::max(hi, c);
+      }
+  if (lo > iso + margin) return BlockKind::kInterior;
+  if (hi < iso - margin) return BlockKind::kExterior;
+  return BlockKind::kSurface;
+}
+
+void ColourField::evaluate(const std::array<int, 3>& o, float* c, float* cv) const {
+  constexpr int kVoxels = kBlock * kBlock * kBlock;
+  std::fill(c, c + kVoxels, 0.f);
+  if (cv) std::fill(cv, cv + 3 * kVoxels, 0.f);
+  if (particles_.empty()) return;
+  int b0[3], b1[3];
+  for (int d = 0; d < 3; ++d) {
+    const int home = floor_div(o[d], kBlock);
+    b0[d] = std::max(home - reach_bins_, bin_lo_[d]);
+    b1[d] = std::min(home + reach_bins_, bin_lo_[d] + bin_n_[d] - 1);
+  }
+  for (int bz = b0[2]; bz <= b1[2]; ++bz)
+    for (int by = b0[1]; by <= b1[1]; ++by)
+      for (int bx = b0[0]; bx <= b1[0]; ++bx) {
+        const std::size_t bin = bin_index(bx, by, bz);
+        for (std::uint32_t n = bin_start_[bin]; n < bin_start_[bin + 1]; ++n) {
+          const Particle& p = particles_[n];
+          int lo[3], hi[3];
+          bool empty = false;
+          for (int d = 0; d < 3; ++d) {
+            lo[d] = std::max(int(std::ceil(p.x[d] - p.h)), o[d]);
+            hi[d] = std::min(int(std::floor(p.x[d] + p.h)), o[d] + kBlock - 1);
+            empty = empty || lo[d] > hi[d];
+          }
+          if (empty) continue;
+          const float inv_h = 1.f / p.h, h2 = p.h * p.h;
+          for (int i = lo[0]; i <= hi[0]; ++i) {
+            const float a = float(i) - p.x[0];
+            for (int j = lo[1]; j <= hi[1]; ++j) {
+              const float b = float(j) - p.x[1], ab = a * a + b * b;
+              if (ab >= h2) continue;
+              // The row's k range inside the support, so that the loop has no test (it vectorises).
+              const float half = std::sqrt(h2 - ab);
+              const int k0 = std::max(lo[2], int(std::ceil(p.x[2] - half)));
+              const int k1 = std::min(hi[2], int(std::floor(p.x[2] + half)));
+              float* crow = c + (((i - o[0]) << 6) | ((j - o[1]) << 3)) - o[2];
+              if (!cv) {
+                for (int k = k0; k <= k1; ++k) {
+                  const float e = float(k) - p.x[2];
+                  crow[k] += p.scale * spline_shape_branchless(std::sqrt(ab + e * e) * inv_h);
+                }
+                continue;
+              }
+              float* vrow = cv + 3 * ((((i - o[0]) << 6) | ((j - o[1]) << 3)) - o[2]);
+              for (int k = k0; k <= k1; ++k) {
+                const float e = float(k) - p.x[2];
+                const float w = p.scale * spline_shape_branchless(std::sqrt(ab + e * e) * inv_h);
+                crow[k] += w;
+                vrow[3 * k] += w * p.v[0];
+                vrow[3 * k + 1] += w * p.v[1];
+                vrow[3 * k + 2] += w * p.v[2];
+              }
+            }
+          }
+        }
+      }
+}
+
+double ColourField::value(const std::array<double, 3>& p_m) const {
+  double sum = 0;
+  for (const Particle& p : particles_) {
+    const double a = p_m[0] / voxel_m_ - p.x[0], b = p_m[1] / voxel_m_ - p.x[1], e = p_m[2] / voxel_m_ - p.x[2];
+    const double q = std::sqrt(a * a + b * b + e * e) / p.h;
+    if (q < 1) sum += p.scale * spline_shape(float(q));
+  }
+  return sum;
+}
+
+}  // namespace vslsph
