@@ -96,7 +96,7 @@ struct RasterStats {
   double rasterise_s = 0, filter_s = 0;                     ///< wall time, s
   std::size_t surface_blocks = 0, interior_blocks = 0;      ///< density: 8^3 blocks evaluated / filled
   std::size_t droplets = 0;                                 ///< density: balls added (droplet_radius_m)
-  double rebuild_s = 0, droplets_s = 0;  ///< density: of rasterise_s, levelSetRebuild and the droplets, s
+  double rebuild_s = 0, droplets_s = 0;  ///< density: of rasterise_s, the distance from C and the droplets, s
 };
 
 /// A finished surface: the level set "surface" and optionally "vel". Opaque:

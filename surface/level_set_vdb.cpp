@@ -402,6 +402,8 @@ SurfaceVolume build_surface(const ParticleFrame& frame, const LevelSetParams& pa
   const bool density = params.method == LevelSetParams::Method::kDensity;
   if (density && !(params.iso_fraction > 0 && params.iso_fraction < 1))
     throw std::invalid_argument("iso_fraction must be in (0, 1)");
+  if (density && !(params.density_margin > 0)) throw std::invalid_argument("density_margin must be > 0");
+  if (density && !(params.droplet_radius_m >= 0)) throw std::invalid_argument("droplet_radius_m must be >= 0");
   if (density && frame.size() > 0 && frame.h.size() != frame.size())
     throw std::runtime_error("the particle frame has no h attribute (support radius), which the density method needs");
 

@@ -53,16 +53,20 @@ SurfaceParams parse_surface_params(const Scene& scene) {
   const double r = scene.particle_radius;
   p.level_set.voxel_size_m = 0.5 * r;
   p.level_set.radius_scale = default_radius_scale();
-  p.level_set.filters = default_filters(r);
+  // Each method's own defaults: the spheres need the closing filters; the
+  // colour field is smooth already ("filters" may add some) and needs droplets.
+  auto method_defaults = [&p, r] {
+    const bool density = p.method == "density";
+    p.level_set.method = density ? LevelSetParams::Method::kDensity : LevelSetParams::Method::kSpheres;
+    p.level_set.filters = density ? std::vector<FilterStep>{} : default_filters(r);
+    p.level_set.droplet_radius_m = density ? default_droplet_radii() * r : 0.0;
+  };
+  method_defaults();
   if (!scene.json.is_object() || !scene.json.contains("surface")) return p;
 
   JsonObject s(scene.json.at("surface"), "surface", scene.file);
-  p.method = s.choice("method", p.method, {"spheres", "density"});
-  if (p.method == "density") {
-    p.level_set.method = LevelSetParams::Method::kDensity;
-    p.level_set.filters.clear();  // the colour field is smooth already; "filters" may add some
-    p.level_set.droplet_radius_m = default_droplet_radii() * r;
-  }
+  p.method = s.choice("method", p.method, {"density", "spheres"});
+  method_defaults();
   p.level_set.droplet_radius_m = s.positive("droplet_radius", p.level_set.droplet_radius_m / r, true) * r;
   if (p.level_set.droplet_radius_m > 4 * r)
     s.fail("droplet_radius", "expected the droplet ball radius in particle radii, a number in [0, 4]");

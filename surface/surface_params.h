@@ -11,10 +11,11 @@
 namespace vslsph {
 
 struct SurfaceParams {
-  /// Surface reconstruction method: "spheres" (per-particle union of spheres
-  /// + filters) or "density" (iso surface of the SPH colour field, no
-  /// filters by default), surface/level_set.h LevelSetParams::Method.
-  std::string method = "spheres";
+  /// Surface reconstruction method: "density" (the default: iso surface of
+  /// the SPH colour field with droplet balls, no filters by default) or
+  /// "spheres" (per-particle union of spheres + filters),
+  /// surface/level_set.h LevelSetParams::Method.
+  std::string method = "density";
   LevelSetParams level_set;     ///< voxel size resolved to metres
   bool mesh = false;            ///< also write mesh/mesh_NNNN.ply
   double mesh_adaptivity = 0;   ///< volumeToMesh adaptivity in [0, 1]

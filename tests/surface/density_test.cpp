@@ -17,6 +17,7 @@ LevelSetParams density_params(double voxel) {
   LevelSetParams p;
   p.method = LevelSetParams::Method::kDensity;
   p.voxel_size_m = voxel;
+  p.droplet_radius_m = default_droplet_radii() * 2 * voxel;  // voxel = r / 2
   return p;
 }
 
@@ -101,7 +102,7 @@ TEST(DensitySurface, BallOfParticlesIsASphereOfItsVolume) {
   EXPECT_NEAR(mesh_volume / fluid, 1.0, 0.03);
 }
 
-TEST(DensitySurface, VelocityIsTheParticlesAndLoneParticlesVanish) {
+TEST(DensitySurface, VelocityIsTheParticles) {
   const float r = 0.01f;
   ParticleFrame f = test::lattice_block({8, 8, 8}, r);
   for (auto& v : f.velocity) v = {0.5f, -1.f, 0.25f};
@@ -110,11 +111,73 @@ TEST(DensitySurface, VelocityIsTheParticlesAndLoneParticlesVanish) {
   EXPECT_NEAR(v[0], 0.5, 1e-4);
   EXPECT_NEAR(v[1], -1.0, 1e-4);
   EXPECT_NEAR(v[2], 0.25, 1e-4);
-  // A lone particle: C peaks at (2 r)^3 W(0, 4 r) = 1 / pi < 0.5 at any h (scale-free), so it has no
-  // surface. This is the colour field's known limitation (splash droplets vanish), pinned here.
-  ParticleFrame g;
-  test::add_particle(&g, {0.f, 0.f, 0.f}, r, 4 * r, 4 * r);
-  EXPECT_GT(build_surface(g, density_params(0.5 * r)).signed_distance({0, 0, 0}), 0);
+}
+
+// A lone particle: C peaks at (2 pscale)^3 W(0, h) = 1 / pi < 0.5 at any h (scale-free), so the colour
+// field alone has no surface there (splash droplets would vanish); the droplet ball gives it one of the
+// particle radius r, also when VSLSPH has grown its h (and pscale) by 1.5.
+TEST(DensitySurface, LoneParticleIsADropletOfItsOwnRadius) {
+  const float r = 0.01f;
+  for (const float grow : {1.f, 1.5f}) {
+    ParticleFrame g;
+    test::add_particle(&g, {0.1f, 0.1f, 0.1f}, r, grow * 4 * r, 4 * r);
+    LevelSetParams p = density_params(0.5 * r);
+    p.droplet_radius_m = 0;
+    EXPECT_GT(build_surface(g, p).signed_distance({0.1, 0.1, 0.1}), 0) << "the colour field alone has no surface";
+    p.droplet_radius_m = default_droplet_radii() * r;
+    const SurfaceVolume s = build_surface(g, p);
+    EXPECT_EQ(s.stats().droplets, 1u);
+    double lo = 1e9, hi = 0;
+    for (const auto& d : test::directions26()) {
+      const double t = test::zero_crossing(s, {0.1, 0.1, 0.1}, d, 4 * r);
+      lo = std::min(lo, t);
+      hi = std::max(hi, t);
+    }
+    std::printf("  lone particle, h = %.1f h0: droplet radius %.3f-%.3f r\n", grow, lo / r, hi / r);
+    EXPECT_GT(lo, 0.9 * r);
+    EXPECT_LT(hi, 1.1 * r);
+  }
+}
+
+// A sheet one particle thick, spacing s in its plane, tilted (normal (0.6, 0.8, 0) in x-y), with h and
+// pscale grown in proportion to s as VSLSPH grows them: the surface is connected between particles
+// and as thick as a particle (the colour field is scale-free), neither gone nor ballooned.
+TEST(DensitySurface, OneParticleSheetStaysConnected) {
+  const float r = 0.01f;
+  const std::array<double, 3> t1 = {0.8, -0.6, 0}, t2 = {0, 0, 1}, nrm = {0.6, 0.8, 0}, c = {0.2, 0.2, 0.2};
+  for (const double spacing : {2.0, 3.0}) {
+    ParticleFrame f;
+    const float h = float(4 * r * spacing / 2);
+    for (int a = -8; a <= 8; ++a)
+      for (int b = -8; b <= 8; ++b) {
+        const double u = a * spacing * r, w = b * spacing * r;
+        test::add_particle(&f, {float(c[0] + u * t1[0] + w * t2[0]), float(c[1] + u * t1[1] + w * t2[1]),
+                                float(c[2] + u * t1[2] + w * t2[2])},
+                           r, h, 4 * r);
+      }
+    const SurfaceVolume s = build_surface(f, density_params(0.5 * r));
+    // Inside at particles and at the midpoints of the lattice's edges and cells, near the middle.
+    int outside = 0;
+    for (int a = -3; a <= 3; ++a)
+      for (int b = -3; b <= 3; ++b)
+        for (const auto& m : {std::array<double, 2>{0, 0}, {0.5, 0}, {0, 0.5}, {0.5, 0.5}}) {
+          const double u = (a + m[0]) * spacing * r, w = (b + m[1]) * spacing * r;
+          if (s.signed_distance({c[0] + u * t1[0] + w * t2[0], c[1] + u * t1[1] + w * t2[1],
+                                 c[2] + u * t1[2] + w * t2[2]}) >= 0)
+            ++outside;
+        }
+    // Half thickness along the normal, at a particle and at a cell centre.
+    const double at_particle = test::zero_crossing(s, c, nrm, 4 * spacing * r);
+    const std::array<double, 3> mid = {c[0] + 0.5 * spacing * r * (t1[0] + t2[0]),
+                                       c[1] + 0.5 * spacing * r * (t1[1] + t2[1]), c[2] + 0.5 * spacing * r};
+    const double at_mid = test::zero_crossing(s, mid, nrm, 4 * spacing * r);
+    std::printf("  sheet, spacing %.0f r: %d of 196 points outside; half thickness %.3f r at a particle, %.3f r "
+                "between, %zu droplets\n",
+                spacing, outside, at_particle / r, at_mid / r, s.stats().droplets);
+    EXPECT_EQ(outside, 0);
+    EXPECT_GT(at_mid, 0.25 * spacing * r);
+    EXPECT_LT(at_particle, 0.75 * spacing * r);
+  }
 }
 
 TEST(DensitySurface, SceneKeys) {

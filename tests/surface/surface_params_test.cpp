@@ -26,8 +26,16 @@ std::string error_of(const std::string& surface) {
 }
 
 TEST(SurfaceParams, DefaultsFollowTheParticleRadius) {
-  const SurfaceParams p = parse_surface_params(scene_with(""));
-  EXPECT_EQ(p.method, "spheres");
+  for (const SurfaceParams& d : {parse_surface_params(scene_with("")), parse_surface_params(scene_with("{}"))}) {
+    EXPECT_EQ(d.method, "density");
+    EXPECT_EQ(d.level_set.method, LevelSetParams::Method::kDensity);
+    EXPECT_TRUE(d.level_set.filters.empty());
+    EXPECT_DOUBLE_EQ(d.level_set.droplet_radius_m, 0.02);  // r
+    EXPECT_DOUBLE_EQ(d.level_set.voxel_size_m, 0.01);      // r / 2
+  }
+  const SurfaceParams p = parse_surface_params(scene_with(R"({"method": "spheres"})"));
+  EXPECT_EQ(p.level_set.method, LevelSetParams::Method::kSpheres);
+  EXPECT_DOUBLE_EQ(p.level_set.droplet_radius_m, 0);
   EXPECT_DOUBLE_EQ(p.level_set.voxel_size_m, 0.01);  // r / 2
   EXPECT_DOUBLE_EQ(p.level_set.radius_scale, default_radius_scale());
   ASSERT_EQ(p.level_set.filters.size(), 3u);
@@ -49,6 +57,11 @@ TEST(SurfaceParams, DensityMethodHasNoDefaultFiltersAndChecksIso) {
                    0.4);
   const std::string e = error_of(R"({"method": "density", "iso": 1.2})");
   EXPECT_NE(e.find("surface.iso"), std::string::npos) << e;
+  EXPECT_DOUBLE_EQ(parse_surface_params(scene_with(R"({"droplet_radius": 0.5})")).level_set.droplet_radius_m, 0.01);
+  EXPECT_DOUBLE_EQ(parse_surface_params(scene_with(R"({"droplet_radius": 0})")).level_set.droplet_radius_m, 0);
+  EXPECT_NE(error_of(R"({"droplet_radius": 5})").find("surface.droplet_radius"), std::string::npos);
+  EXPECT_NE(error_of(R"({"method": "spheres", "droplet_radius": 1})").find("surface.droplet_radius"),
+            std::string::npos);
 }
 
 TEST(SurfaceParams, StorageOptions) {

@@ -10,6 +10,7 @@
 #include "sim/run.h"
 #include "sim/scene.h"
 #include "surface/file_info.h"
+#include "surface/level_set.h"
 #include "surface/surface_stage.h"
 #include "surface/triangle_mesh.h"
 #include "surface_test_util.h"
@@ -70,10 +71,17 @@ TEST_F(SurfaceStage, WritesLevelSetAndMeshPerFrameAndSkipsFinishedFrames) {
   EXPECT_EQ(info.grids[0].grid_class, "level set");
   EXPECT_NEAR(info.grids[0].voxel_size_m[0], 0.01, 1e-9);
   EXPECT_EQ(info.grids[1].name, "vel");
-  // Frame 2 is a 4 x 5 x 4 block of 0.04 m cells: the mesh spans its box.
+  // Frame 2 is a 4 x 5 x 4 block of 0.04 m cells: the mesh spans its box, and it is the mesh of the
+  // scene's default method on that frame (its volume is pinned on larger blocks in density_test.cpp: on
+  // a block only 4 cells across, the colour field's rounded edges and corners take 9 % of the box).
   const TriangleMesh m = read_mesh_ply(ply);
   const double box = 4 * 5 * 4 * std::pow(0.04, 3);
-  EXPECT_NEAR(mesh_signed_volume(m), box, 0.05 * box);
+  const double direct = mesh_signed_volume(
+      build_surface(read_particle_frame_vdb(frame_path(dir_ + "/particles", "particles", 2, "vdb")),
+                    parse_surface_params(scene).level_set)
+          .mesh(0));
+  EXPECT_NEAR(mesh_signed_volume(m), direct, 1e-4 * direct);
+  EXPECT_NEAR(mesh_signed_volume(m), box, 0.1 * box) << "mesh / box volume " << mesh_signed_volume(m) / box;
   const FileInfo pinfo = inspect_file(ply);
   ASSERT_TRUE(pinfo.has_bounds);
   EXPECT_NEAR(pinfo.bounds_max[1], 0.2, 0.01);
@@ -94,7 +102,7 @@ TEST_F(SurfaceStage, WritesLevelSetAndMeshPerFrameAndSkipsFinishedFrames) {
 }
 
 TEST_F(SurfaceStage, VoxelOptionOverridesTheSceneAndReportsTooSmallParticles) {
-  const Scene scene = tiny_scene(3, R"({"voxel_size": 0.005})");
+  const Scene scene = tiny_scene(3, R"({"method": "spheres", "voxel_size": 0.005})");
   SurfaceOptions opt;
   opt.out_dir = dir_;
   opt.first_frame = opt.last_frame = 1;
