@@ -6,11 +6,14 @@
 // e.g. out/dam_break_3d/particles/particles_0005.vdb) with the surface section
 // of VSLSPH_BENCH_SCENE (default scenes/dam_break_3d.json); without a frame it
 // is the scene's initial state (the resting column, 131328 particles).
-// Counters: particles, too_small, active voxels, VDB file bytes, and the
-// rasterise / filter / write split in ms.
+// Counters: particles, too_small, active voxels, VDB file bytes, the
+// rasterise / filter / write split in ms, and process_cpu_ms, the CPU time of
+// all threads per frame (on a shared machine the wall time depends on the
+// load; the CPU time much less).
 #include <benchmark/benchmark.h>
 
 #include <chrono>
+#include <ctime>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -76,6 +79,7 @@ void BM_SurfaceFrame(benchmark::State& state) {
   RasterStats last;
   double raster_s = 0, filter_s = 0, write_s = 0;
   std::size_t voxels = 0, too_small = 0;
+  const std::clock_t cpu0 = std::clock();
   for (auto _ : state) {
     const SurfaceVolume volume = build_surface(frame, params);
     const auto t0 = std::chrono::steady_clock::now();
@@ -87,7 +91,9 @@ void BM_SurfaceFrame(benchmark::State& state) {
     too_small = volume.stats().too_small;
     last = volume.stats();
   }
+  const double cpu_s = double(std::clock() - cpu0) / CLOCKS_PER_SEC;  // every thread of the process
   const double n = double(state.iterations());
+  state.counters["process_cpu_ms"] = 1e3 * cpu_s / n;
   state.counters["particles"] = double(frame.size());
   state.counters["voxel_mm"] = 1e3 * params.voxel_size_m;
   state.counters["rmin_voxels"] = params.min_radius_voxels;

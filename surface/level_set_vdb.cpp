@@ -206,24 +206,31 @@ FloatGrid::Ptr density_level_set(const ParticleFrame& frame, const LevelSetParam
   leaf_manager.foreach([&](FloatLeaf& leaf, std::size_t) {
     auto acc = c->getConstAccessor();
     const float inv_2dx = float(0.5 / dx);
-    for (auto it = leaf.beginValueAll(); it; ++it) {
-      const openvdb::Coord ijk = it.getCoord();
-      const float v = acc.getValue(ijk);
-      float g2 = 0;
-      for (int d = 0; d < 3; ++d) {
-        openvdb::Coord a = ijk, b = ijk;
-        a[d] += 1;
-        b[d] -= 1;
-        const float g = (acc.getValue(a) - acc.getValue(b)) * inv_2dx;
-        g2 += g * g;
+    const FloatLeaf* src = c->tree().probeConstLeaf(leaf.origin());  // same topology as the copy
+    const float* in = src->buffer().data();
+    for (openvdb::Index n = 0; n < FloatLeaf::SIZE; ++n) {
+      const int x = int(n >> 6), y = int((n >> 3) & 7), z = int(n & 7);
+      const float v = in[n];
+      float g[3];
+      if (x > 0 && x < 7 && y > 0 && y < 7 && z > 0 && z < 7) {  // neighbours in this leaf
+        g[0] = in[n + 64] - in[n - 64];
+        g[1] = in[n + 8] - in[n - 8];
+        g[2] = in[n + 1] - in[n - 1];
+      } else {
+        const openvdb::Coord ijk = leaf.offsetToGlobalCoord(n);
+        for (int d = 0; d < 3; ++d) {
+          openvdb::Coord a = ijk, b = ijk;
+          a[d] += 1;
+          b[d] -= 1;
+          g[d] = acc.getValue(a) - acc.getValue(b);
+        }
       }
+      const float g2 = (g[0] * g[0] + g[1] * g[1] + g[2] * g[2]) * inv_2dx * inv_2dx;
       const float phi = g2 > 0 ? v / std::sqrt(g2) : (v < 0 ? -band_m : band_m);
       if (std::abs(phi) < band_m) {
-        it.setValue(phi);
-        it.setValueOn();
+        leaf.setValueOn(n, phi);
       } else {
-        it.setValue(phi < 0 ? -band_m : band_m);
-        it.setValueOff();
+        leaf.setValueOff(n, phi < 0 ? -band_m : band_m);
       }
     }
   });
@@ -262,7 +269,19 @@ FloatGrid::Ptr density_level_set(const ParticleFrame& frame, const LevelSetParam
     for (auto it = raster.attributeGrid()->cbeginValueOn(); it; ++it)
       if (!vacc.isValueOn(it.getCoord())) vacc.setValueOn(it.getCoord(), *it);
   }
-  openvdb::tools::csgUnion(*sdf, *balls);
+  if (rd > band_m) {
+    openvdb::tools::csgUnion(*sdf, *balls);  // balls with interior tiles
+  } else {
+    // The union where the balls are (a full csgUnion visits the whole surface): every ball voxel is in
+    // the balls' band, active or (inside) inactive in a leaf.
+    auto acc = sdf->getAccessor();
+    for (auto leaf = balls->tree().cbeginLeaf(); leaf; ++leaf)
+      for (auto it = leaf->cbeginValueAll(); it; ++it) {
+        if (!it.isValueOn() && *it > 0) continue;
+        const openvdb::Coord ijk = it.getCoord();
+        if (*it < acc.getValue(ijk)) acc.setValue(ijk, *it);
+      }
+  }
   stats->droplets_s = seconds_since(t0);
   return sdf;
 }
