@@ -63,9 +63,9 @@ struct LevelSetParams {
   /// iso - margin (nothing), surface/colour_field.h. >= 1: every block.
   double density_margin = 0.4;
   /// kDensity: a lone particle or a filament has C < iso (a lone particle's
-  /// peak is 1 / pi) and would vanish, so every particle whose ball of this
-  /// radius (m) pokes out of the colour-field surface (by more than a tenth
-  /// of the radius) adds that ball (a CSG union). 0: no droplets.
+  /// peak is 1 / pi) and would vanish, so every particle whose centre lies
+  /// outside the colour-field surface adds a ball of this radius (m), a CSG
+  /// union. 0: no droplets.
   double droplet_radius_m = 0;
   double voxel_size_m = 0.01;       ///< fixed for a whole sequence
   double radius_scale = 1.0;        ///< sphere radius = radius_scale * pscale

@@ -240,15 +240,16 @@ FloatGrid::Ptr density_level_set(const ParticleFrame& frame, const LevelSetParam
   if (!(params.droplet_radius_m > 0)) return sdf;
   t0 = std::chrono::steady_clock::now();
 
-  // Droplets: the particles whose ball pokes out of the colour-field surface
-  // by more than a tenth of its radius (smaller bumps are not worth a ball).
+  // Droplets: the particles outside the colour-field surface
+  // with its centre: a particle inside it is drawn by the colour field already (balls for every surface
+  // particle that pokes out a little make a pool look bubbly: seen in the demo's frames).
   const double rd = params.droplet_radius_m;
   std::vector<std::size_t> drops;
   {
     openvdb::tools::GridSampler<FloatGrid, openvdb::tools::BoxSampler> sampler(*sdf);
     for (std::size_t i = 0; i < frame.size(); ++i) {
       const auto& p = frame.position[i];
-      if (sampler.wsSample(Vec3R(p[0], p[1], p[2])) > -0.9 * rd) drops.push_back(i);
+      if (sampler.wsSample(Vec3R(p[0], p[1], p[2])) > 0) drops.push_back(i);
     }
   }
   stats->droplets = drops.size();
