@@ -491,11 +491,16 @@ SurfaceVolume build_surface(const ParticleFrame& frame, const LevelSetParams& pa
   openvdb::tools::pruneLevelSet(impl->surface->tree());
   if (impl->vel) {
     // Drop velocities outside the final surface's band (the raster's dilated
-    // footprint reaches further out); keep the band and the interior.
+    // footprint reaches further out); keep the band and, for the spheres, the
+    // interior near it. The density method's velocities fill whole surface
+    // blocks: keep only its band (a third of the voxels, what motion blur reads).
     const float outside = impl->surface->background() * (1.f - 1e-4f);
     auto acc = impl->surface->getConstAccessor();
     for (auto it = impl->vel->tree().beginValueOn(); it; ++it)
-      if (acc.getValue(it.getCoord()) >= outside) it.setValueOff();
+      if (density ? !acc.isValueOn(it.getCoord()) : acc.getValue(it.getCoord()) >= outside) {
+        it.setValue(Vec3s(0.f));  // inactive values equal to the background: not stored in the file
+        it.setValueOff();
+      }
     openvdb::tools::pruneInactive(impl->vel->tree());
     impl->vel->setName("vel");
     impl->vel->setVectorType(openvdb::VEC_CONTRAVARIANT_RELATIVE);
