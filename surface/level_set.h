@@ -4,7 +4,11 @@
 // header of surface/ in front of OpenVDB: surface/level_set_vdb.cpp is the
 // translation unit that includes it (with surface/vdb_info.cpp for `info`).
 //
-// Pipeline (see docs/dcc.md and docs/scene-format.md, section "surface"):
+// Two methods (LevelSetParams::Method): the SPH colour field's iso surface
+// with droplet balls ("density", the scenes' default; surface/colour_field.h),
+// or the union of spheres and filters below ("spheres").
+//
+// Spheres pipeline (see docs/dcc.md and docs/scene-format.md, section "surface"):
 //  1. Rasterise: the union of spheres, one per particle, of radius
 //       R_i = radius_scale * pscale_i,   pscale_i = r h_i / h0,
 //     with OpenVDB's ParticlesToLevelSet (Museth, "VDB", ACM TOG 32(3), 2013;
