@@ -4,7 +4,11 @@
 // header of surface/ in front of OpenVDB: surface/level_set_vdb.cpp is the
 // translation unit that includes it (with surface/vdb_info.cpp for `info`).
 //
-// Pipeline (see docs/dcc.md and docs/scene-format.md, section "surface"):
+// Two methods (LevelSetParams::Method): the SPH colour field's iso surface
+// with droplet balls ("density", the scenes' default; surface/colour_field.h),
+// or the union of spheres and filters below ("spheres").
+//
+// Spheres pipeline (see docs/dcc.md and docs/scene-format.md, section "surface"):
 //  1. Rasterise: the union of spheres, one per particle, of radius
 //       R_i = radius_scale * pscale_i,   pscale_i = r h_i / h0,
 //     with OpenVDB's ParticlesToLevelSet (Museth, "VDB", ACM TOG 32(3), 2013;
@@ -58,6 +62,15 @@ struct LevelSetParams {
   enum class Method { kSpheres, kDensity };
   Method method = Method::kSpheres;
   double iso_fraction = 0.5;        ///< kDensity: iso value of C, in (0, 1)
+  /// kDensity: C is evaluated voxel by voxel only in the blocks whose coarse
+  /// samples are not all above iso + margin (interior) or all below
+  /// iso - margin (nothing), surface/colour_field.h. >= 1: every block.
+  double density_margin = 0.4;
+  /// kDensity: a lone particle or a filament has C < iso (a lone particle's
+  /// peak is 1 / pi) and would vanish, so every particle whose centre lies
+  /// outside the colour-field surface adds a ball of this radius (m), a CSG
+  /// union. 0: no droplets.
+  double droplet_radius_m = 0;
   double voxel_size_m = 0.01;       ///< fixed for a whole sequence
   double radius_scale = 1.0;        ///< sphere radius = radius_scale * pscale
   double half_width_voxels = 3.0;   ///< narrow-band half width (OpenVDB's default)
@@ -85,6 +98,9 @@ struct RasterStats {
                                ///< test); density: support h_i under one voxel (may touch no voxel)
   double min_sphere_radius_m = 0, max_sphere_radius_m = 0;  ///< over all particles, m
   double rasterise_s = 0, filter_s = 0;                     ///< wall time, s
+  std::size_t surface_blocks = 0, interior_blocks = 0;      ///< density: 8^3 blocks evaluated / filled
+  std::size_t droplets = 0;                                 ///< density: balls added (droplet_radius_m)
+  double rebuild_s = 0, droplets_s = 0;  ///< density: of rasterise_s, the distance from C and the droplets, s
 };
 
 /// A finished surface: the level set "surface" and optionally "vel". Opaque:

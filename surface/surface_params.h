@@ -11,10 +11,11 @@
 namespace vslsph {
 
 struct SurfaceParams {
-  /// Surface reconstruction method: "spheres" (per-particle union of spheres
-  /// + filters) or "density" (iso surface of the SPH colour field, no
-  /// filters by default), surface/level_set.h LevelSetParams::Method.
-  std::string method = "spheres";
+  /// Surface reconstruction method: "density" (the default: iso surface of
+  /// the SPH colour field with droplet balls, no filters by default) or
+  /// "spheres" (per-particle union of spheres + filters),
+  /// surface/level_set.h LevelSetParams::Method.
+  std::string method = "density";
   LevelSetParams level_set;     ///< voxel size resolved to metres
   bool mesh = false;            ///< also write mesh/mesh_NNNN.ply
   double mesh_adaptivity = 0;   ///< volumeToMesh adaptivity in [0, 1]
@@ -24,6 +25,9 @@ struct SurfaceParams {
 /// Default sphere radius / pscale and filter list (see docs/scene-format.md).
 double default_radius_scale();
 std::vector<FilterStep> default_filters(double particle_radius_m);
+/// Default radius of the density method's droplet balls, in particle radii:
+/// a lone particle drawn as a ball of its own radius r (surface/level_set.h).
+double default_droplet_radii();
 
 /// Reads scene.json["surface"] (absent: all defaults). Throws InputError
 /// naming the scene file and the field ("surface.filters[1].op: ...").
