@@ -71,6 +71,7 @@ class ConsoleProgress final : public Progress {
     struct sigaction action;
     std::memset(&action, 0, sizeof action);
     action.sa_handler = on_stop_signal;
+    action.sa_flags = SA_RESTART;  // a blocking read or write (a pipe to ffmpeg) goes on instead of failing with EINTR
     sigemptyset(&action.sa_mask);
     ::sigaction(SIGINT, &action, &previous_int_);
     ::sigaction(SIGTERM, &action, &previous_term_);

@@ -31,6 +31,7 @@ Command add_study_command(CLI::App& app) {
             auto progress = make_console_progress();
             const study::StudySummary s = study::run_study(desc, opt, progress.get());
             progress.reset();
+            if (const int code = report_stop("study")) return code;
             fmt::print(stderr, "{}: {} runs ({} simulated, {} finished earlier, {} unstable) in {:.1f} s\n", s.out_dir,
                        s.runs, s.simulated, s.skipped, s.unstable, s.wall_s);
             if (!s.warnings.empty()) fmt::print(stderr, "warning: {}", s.warnings);

@@ -45,7 +45,7 @@ ParticleFrame make_frame(const Simulation<D>& sim) {
   frame.time_s = w.time_s;
   frame.dimension = D;
   const std::size_t n = f.size();
-  const bool lists = w.fluid_neighbors.size() == n && w.boundary_neighbors.size() == n;
+  const std::size_t listed = sim.listed_particles();  // particles emitted since the search get 0
   frame.position.resize(n);
   frame.velocity.resize(n);
   frame.pscale.resize(n);
@@ -61,7 +61,7 @@ ParticleFrame make_frame(const Simulation<D>& sim) {
     frame.pscale[i] = float(w.particle_radius * f.h[i] / f.h0[i]);
     frame.h[i] = float(f.h[i]);
     frame.density[i] = float(f.rho[i]);
-    frame.neighbors[i] = lists ? std::int32_t(w.fluid_neighbors.count(i) + w.boundary_neighbors.count(i)) : 0;
+    frame.neighbors[i] = i < listed ? std::int32_t(w.fluid_neighbors.count(i) + w.boundary_neighbors.count(i)) : 0;
     frame.id[i] = std::int32_t(f.id[i]);
   }
   return frame;

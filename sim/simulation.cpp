@@ -207,6 +207,7 @@ StepReport Simulation<D>::step(Real dt_limit_s) {
   // Particles outside the domain box have left the simulation: remove them.
   // (Non-finite state was already stopped by the guard after the solver step.)
   const std::size_t n = w.fluid.size();
+  listed_ = n;  // the solver's lists describe every particle; emitters append after them
   std::vector<char> keep(n, 1);
   long outside = 0;
   for (std::size_t i = 0; i < n; ++i) {
@@ -221,6 +222,7 @@ StepReport Simulation<D>::step(Real dt_limit_s) {
     w.fluid.compact(keep);
     ++w.storage_generation;
     removed_ += outside;
+    listed_ = 0;
   }
 
   // Emitters add the layers due by the step's end (sim/emitters/emitter.h).
@@ -289,12 +291,14 @@ FrameStats Simulation<D>::frame_stats(int frame, const FrameAccumulator& acc) co
   s.effect_s.resize(w.effects.size(), 0.0);
   const std::size_t n = f.size();
   if (n == 0) return s;
-  const bool have_lists = w.fluid_neighbors.size() == n && w.boundary_neighbors.size() == n;
+  // Neighbour counts over the particles the last search saw (an emitter's new layers come after them).
+  const std::size_t listed = listed_particles();
+  const bool have_lists = listed > 0;
   double nb_sum = 0, nb_sq = 0, err_sum = 0, h_sum = 0, ke = 0;
   long nb_min = std::numeric_limits<long>::max(), nb_max = 0;
   double err_max = 0, h_min = std::numeric_limits<double>::max(), h_max = 0;
   for (std::size_t i = 0; i < n; ++i) {
-    if (have_lists) {
+    if (i < listed) {
       const long nb = long(w.fluid_neighbors.count(i) + w.boundary_neighbors.count(i));
       nb_sum += double(nb);
       nb_sq += double(nb) * double(nb);
@@ -312,8 +316,8 @@ FrameStats Simulation<D>::frame_stats(int frame, const FrameAccumulator& acc) co
       s.potential_energy -= double(f.mass[i]) * double(scene_.gravity[d]) * double(f.x[i][d] - scene_.domain.min[d]);
   }
   if (have_lists) {
-    s.neighbors_mean = nb_sum / double(n);
-    s.neighbors_var = std::max(0.0, nb_sq / double(n) - s.neighbors_mean * s.neighbors_mean);
+    s.neighbors_mean = nb_sum / double(listed);
+    s.neighbors_var = std::max(0.0, nb_sq / double(listed) - s.neighbors_mean * s.neighbors_mean);
     s.neighbors_min = nb_min;
     s.neighbors_max = nb_max;
   }

@@ -71,6 +71,15 @@ class Simulation {
   Solver<D>& solver() { return *solver_; }
   const Scene& scene() const { return scene_; }
   long removed() const { return removed_; }
+  /// How many leading fluid particles world()'s neighbour lists describe: all of
+  /// them after a step, fewer once emitters have appended particles since the
+  /// search, 0 after a removal re-indexed the storage or before the first step.
+  std::size_t listed_particles() const {
+    const World<D>& w = world_;
+    return w.fluid_neighbors.size() == listed_ && w.boundary_neighbors.size() == listed_ && listed_ <= w.fluid.size()
+               ? listed_
+               : 0;
+  }
   const std::vector<Emitter<D>>& emitters() const { return emitters_; }
   /// Particles the emitters have added so far.
   std::size_t emitted() const;
@@ -105,6 +114,7 @@ class Simulation {
   std::unique_ptr<Solver<D>> solver_;
   Vec<D> domain_min_, domain_max_;
   long removed_ = 0;
+  std::size_t listed_ = 0;  ///< see listed_particles()
   bool initialized_ = false;
   std::vector<Emitter<D>> emitters_;
   Index next_id_ = 0;  ///< id of the next emitted particle

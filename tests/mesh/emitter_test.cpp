@@ -82,6 +82,26 @@ TEST(Emitter, TwoDimensionalSegment) {
   check_rate(sim, 2 * 0.05 / 0.02, 1.0, 0, 1e9, 0.25, 0);
 }
 
+// A layer is due every s / speed = 0.01 s, so the frame's last step (ending at
+// 0.1 s) appends one after its neighbour search, as the pouring tank's does at
+// every frame: the frame's neighbour statistics still describe the particles the
+// search saw (they read 0 before), and only the new layer is unlisted.
+TEST(Emitter, NeighbourStatsWhileEmitting) {
+  const Scene scene = parse_scene(emitter_scene(R"({"position": [0.5, 0.8], "direction": [0, -1],
+      "speed": 2, "radius": 0.05})", 2, R"("fluid": [{"box": {"min": [0, 0], "max": [1, 0.2]}}],)"), "e.json");
+  Simulation<2> sim(scene);
+  FrameAccumulator acc;
+  sim.advance_to(0.1, &acc);
+  const std::size_t n = sim.world().fluid.size();
+  ASSERT_GT(n, 500u);
+  const std::size_t listed = sim.listed_particles();
+  EXPECT_GT(listed, 0u) << "the lists of the frame's last search are not used";
+  EXPECT_LT(listed, n) << "the emitter added no layer in the frame's last step: the test exercises nothing";
+  const FrameStats s = sim.frame_stats(1, acc);
+  EXPECT_GT(s.neighbors_mean, 5.0) << "a pool 10 particles deep has about 12 neighbours each";
+  EXPECT_GT(s.neighbors_max, 0);
+}
+
 TEST(Emitter, CheckpointResumesExactly) {
   const Scene scene = parse_scene(emitter_scene(R"({"position": [0.2, 0.5, 0.2], "direction": [0.3, -1, 0],
       "speed": 1.5, "radius": 0.04, "stop": 0.25})"), "e.json");
