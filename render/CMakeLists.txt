@@ -7,4 +7,4 @@ target_include_directories(vslsph_render PUBLIC ${PROJECT_SOURCE_DIR})
 # PkgConfig::STB before assimp: libdraco (pulled in by assimp) also exports stbi_* symbols.
 target_link_libraries(vslsph_render
   PUBLIC vslsph_sim
-  PRIVATE PkgConfig::STB embree assimp::assimp PkgConfig::OSMESA OpenMP::OpenMP_CXX fmt::fmt)
+  PRIVATE vslsph_surface PkgConfig::STB embree assimp::assimp PkgConfig::OSMESA OpenMP::OpenMP_CXX fmt::fmt)

@@ -12,8 +12,26 @@
 #include "render/world_builder.h"
 #include "sim/json_reader.h"
 #include "sim/run.h"
+#include "surface/triangle_mesh.h"
 
 namespace vslsph::render {
+namespace {
+
+// The surface stage's own binary PLY, read with its own reader (surface/triangle_mesh.h): it checks every
+// index, and assimp 5.2's post-processing crashed on a valid 177k-face fluid mesh of the demo (frame 20).
+TriangleMesh load_fluid_mesh(const std::string& path) {
+  const vslsph::TriangleMesh in = read_mesh_ply(path);
+  TriangleMesh mesh;
+  mesh.vertices.reserve(in.vertices.size());
+  for (const auto& v : in.vertices) mesh.vertices.emplace_back(v[0], v[1], v[2]);
+  mesh.triangles.reserve(in.faces.size());
+  for (const auto& f : in.faces)
+    mesh.triangles.push_back({std::uint32_t(f[0]), std::uint32_t(f[1]), std::uint32_t(f[2])});
+  compute_vertex_normals(&mesh);
+  return mesh;
+}
+
+}  // namespace
 
 RenderSummary render_frames(const Scene& scene, const RenderOptions& opt, Progress* progress) {
   if (scene.dimension != 3)
@@ -52,7 +70,7 @@ RenderSummary render_frames(const Scene& scene, const RenderOptions& opt, Progre
       continue;
     }
     const auto frame_start = std::chrono::steady_clock::now();
-    const TriangleMesh fluid = load_mesh(mesh_path);
+    const TriangleMesh fluid = load_fluid_mesh(mesh_path);
     const auto world = build_world(s, fluid, obstacles);
     const int done_before = summary.frames_written;
     const int remaining = last - frame + 1;
