@@ -140,30 +140,7 @@ TEST(GradH, FreeBlobKeepsEnergy) {
   EXPECT_LT(grad_h.max_gain, symmetric.max_gain / 10);
 }
 
-// Whole steps with the grad-h force, h free to fall below and rise above h0, no
-// gravity, no walls: momentum changes by round-off only.
-template <int D>
-void check_grad_h_steps_conserve_momentum() {
-  World<D> w = test::random_cloud<D>(D == 2 ? 300 : 600, D == 2 ? 0.25 : 0.15, 0.01, 0.9, 1.2);
-  EquationOfState eos;
-  eos.kind = EquationOfState::Kind::kLinear;
-  eos.speed_of_sound = 10;
-  eos.stiffness = w.rest_density * 100;
-  eos.exponent = 1;
-  eos.clamp_negative = false;
-  HBounds bounds;
-  bounds.min_factor = 0.7;
-  Vslsph<D> solver(eos, HUpdateRule::kReference, bounds, true, /*grad_h_force=*/true);
-  const Vec<D> p0 = test::total_momentum(w);
-  double scale = 0;
-  for (std::size_t i = 0; i < w.fluid.size(); ++i) scale += w.fluid.mass[i] * w.fluid.v[i].norm();
-  for (int s = 0; s < 20; ++s) solver.step(w, 1e-3);
-  const Vec<D> dp = test::total_momentum(w) - p0;
-  EXPECT_LT(dp.norm(), 1e-13 * scale) << D << "D: momentum change " << dp.transpose() << " of sum m|v| " << scale;
-}
-
-TEST(GradH, StepsConserveMomentum2D) { check_grad_h_steps_conserve_momentum<2>(); }
-TEST(GradH, StepsConserveMomentum3D) { check_grad_h_steps_conserve_momentum<3>(); }
+// Whole grad-h steps conserve momentum: SolverMomentum.VslsphGradHStepsConserveMomentum* (momentum_test.cpp).
 
 }  // namespace
 }  // namespace vslsph

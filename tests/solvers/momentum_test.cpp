@@ -29,7 +29,7 @@ TEST(SolverMomentum, PairForcesCancel3D) { check_pair_forces_cancel<3>(); }
 // Whole VSLSPH steps, h updated every step (reference reading with bounds that
 // let h fall and rise), no gravity, no walls: momentum changes by round-off only.
 template <int D>
-void check_steps_conserve_momentum(HUpdateRule rule) {
+void check_steps_conserve_momentum(HUpdateRule rule, bool grad_h_force = false) {
   World<D> w = test::random_cloud<D>(D == 2 ? 300 : 600, D == 2 ? 0.25 : 0.15, 0.01, 0.9, 1.2);
   EquationOfState eos;
   eos.kind = EquationOfState::Kind::kLinear;
@@ -39,7 +39,7 @@ void check_steps_conserve_momentum(HUpdateRule rule) {
   eos.clamp_negative = false;
   HBounds bounds;
   bounds.min_factor = 0.7;
-  Vslsph<D> solver(eos, rule, bounds);
+  Vslsph<D> solver(eos, rule, bounds, /*predicted_density=*/true, grad_h_force);
   const Vec<D> p0 = test::total_momentum(w);
   double scale = 0;
   for (std::size_t i = 0; i < w.fluid.size(); ++i) scale += w.fluid.mass[i] * w.fluid.v[i].norm();
@@ -51,12 +51,20 @@ void check_steps_conserve_momentum(HUpdateRule rule) {
   }
   EXPECT_GT(h_spread, 1.05) << "h did not vary: the test would not exercise variable h";
   const Vec<D> dp = test::total_momentum(w) - p0;
-  EXPECT_LT(dp.norm(), 1e-13 * scale) << D << "D " << h_update_rule_name(rule) << ": momentum change "
+  EXPECT_LT(dp.norm(), 1e-13 * scale) << D << "D " << h_update_rule_name(rule) << (grad_h_force ? " grad-h" : "")
+                                      << ": momentum change "
                                       << dp.transpose() << " of sum m|v| " << scale;
 }
 
 TEST(SolverMomentum, VslsphStepsConserveMomentum2D) { check_steps_conserve_momentum<2>(HUpdateRule::kReference); }
 TEST(SolverMomentum, VslsphStepsConserveMomentum3D) { check_steps_conserve_momentum<3>(HUpdateRule::kReference); }
+// The grad-h force (sim/solvers/vslsph/grad_h.h), h free to fall below and rise above h0.
+TEST(SolverMomentum, VslsphGradHStepsConserveMomentum2D) {
+  check_steps_conserve_momentum<2>(HUpdateRule::kReference, true);
+}
+TEST(SolverMomentum, VslsphGradHStepsConserveMomentum3D) {
+  check_steps_conserve_momentum<3>(HUpdateRule::kReference, true);
+}
 TEST(SolverMomentum, VslsphIncrementalConservesMomentum2D) {
   check_steps_conserve_momentum<2>(HUpdateRule::kIncremental);
 }

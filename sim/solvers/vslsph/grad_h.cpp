@@ -4,6 +4,31 @@
 #include <cmath>
 
 namespace vslsph {
+namespace {
+
+// One pair at distance r (m) of a particle with support constants ci and a
+// partner of support h_other: W(r, h_i), its dh term D W + r dW/dr, and the
+// gradient factors (dW/dr)/r with h_i, with h_other and averaged (Eq. 17; bit-identical to
+// Kernel::pair_derivative / r, since addition commutes).
+struct PairTerms {
+  Real w_own, dh_term, own_factor, other_factor, averaged_factor;
+};
+
+template <int D>
+PairTerms pair_terms(const Kernel<D>& kernel, Real r, const typename Kernel<D>::Radius& ci, Real h_other) {
+  Real wi, dwi;
+  kernel.value_and_derivative(r, ci, &wi, &dwi);
+  Real dwj = dwi;
+  if (h_other != ci.h) {
+    Real wj;
+    kernel.value_and_derivative(r, h_other, &wj, &dwj);
+  }
+  const Real inv_r = r > 0 ? Real(1) / r : Real(0);
+  return {wi, Real(D) * wi + r * dwi, dwi * inv_r, dwj * inv_r,
+          (h_other == ci.h ? dwi : Real(0.5) * (dwi + dwj)) * inv_r};
+}
+
+}  // namespace
 
 template <int D>
 void compute_gather_density(World<D>& w, GradHTerms* t) {
@@ -35,40 +60,23 @@ void compute_gather_density(World<D>& w, GradHTerms* t) {
     Real drho_dh = -f.mass[i] * Real(D) * self;  // times 1/h_i below
     for (Index e = w.fluid_neighbors.offset[i]; e < w.fluid_neighbors.offset[i + 1]; ++e) {
       const Index j = w.fluid_neighbors.index[e];
-      const Real r = (xi - f.x[j]).norm();
-      Real wi, dwi;
-      kernel.value_and_derivative(r, ci, &wi, &dwi);
-      Real dwj = dwi;
-      if (f.h[j] != hi) {
-        Real wj;
-        kernel.value_and_derivative(r, f.h[j], &wj, &dwj);
-      }
-      rho += f.mass[j] * wi;
-      drho_dh -= f.mass[j] * (Real(D) * wi + r * dwi);
-      const Real inv_r = r > 0 ? Real(1) / r : Real(0);
-      own[e] = dwi * inv_r;
-      other[e] = dwj * inv_r;
-      // Eq. 17's average, bit-identical to Kernel::pair_derivative (addition commutes).
-      averaged[e] = (f.h[j] == hi ? dwi : Real(0.5) * (dwi + dwj)) * inv_r;
+      const PairTerms p = pair_terms(kernel, (xi - f.x[j]).norm(), ci, f.h[j]);
+      rho += f.mass[j] * p.w_own;
+      drho_dh -= f.mass[j] * p.dh_term;
+      own[e] = p.own_factor;
+      other[e] = p.other_factor;
+      averaged[e] = p.averaged_factor;
     }
     Real wall = 0, dwall_dh = 0;
     Vec<D> averaged_gradient = Vec<D>::Zero();  // World::boundary_gradient, as compute_density caches it
     for (Index e = w.boundary_neighbors.offset[i]; e < w.boundary_neighbors.offset[i + 1]; ++e) {
       const Index k = w.boundary_neighbors.index[e];
       const Vec<D> xib = xi - b.x[k];
-      const Real r = xib.norm();
-      Real wi, dwi;
-      kernel.value_and_derivative(r, ci, &wi, &dwi);
-      Real dwb = dwi;
-      if (b.h[k] != hi) {
-        Real wb;
-        kernel.value_and_derivative(r, b.h[k], &wb, &dwb);
-      }
-      wall += b.volume[k] * wi;
-      dwall_dh -= b.volume[k] * (Real(D) * wi + r * dwi);
-      const Real inv_r = r > 0 ? Real(1) / r : Real(0);
-      own_wall[e] = dwi * inv_r;
-      averaged_wall[e] = (b.h[k] == hi ? dwi : Real(0.5) * (dwi + dwb)) * inv_r;
+      const PairTerms p = pair_terms(kernel, xib.norm(), ci, b.h[k]);
+      wall += b.volume[k] * p.w_own;
+      dwall_dh -= b.volume[k] * p.dh_term;
+      own_wall[e] = p.own_factor;
+      averaged_wall[e] = p.averaged_factor;
       averaged_gradient += (b.volume[k] * averaged_wall[e]) * xib;
     }
     w.boundary_gradient[i] = averaged_gradient;
