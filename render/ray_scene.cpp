@@ -30,7 +30,7 @@ RayScene::~RayScene() {
 
 unsigned RayScene::add_mesh(TriangleMesh mesh, int material, bool water, bool glass) {
   if (mesh.normals.size() != mesh.vertices.size()) compute_vertex_normals(&mesh);
-  auto g = std::make_unique<Geometry>(Geometry{std::move(mesh), material, water});
+  auto g = std::make_unique<Geometry>(Geometry{std::move(mesh), material, water, {}});
   RTCGeometry geom = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_TRIANGLE);
   // Embree owns these buffers (and pads them for its vector loads).
   auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
@@ -44,6 +44,22 @@ unsigned RayScene::add_mesh(TriangleMesh mesh, int material, bool water, bool gl
   rtcCommitGeometry(geom);
   const unsigned id = rtcAttachGeometry(scene_, geom);
   rtcReleaseGeometry(geom);  // the scene keeps its reference
+  if (id != geometries_.size()) throw std::runtime_error("Embree: unexpected geometry id");
+  geometries_.push_back(std::move(g));
+  return id;
+}
+
+unsigned RayScene::add_spheres(const std::vector<Eigen::Vector4f>& spheres, int material) {
+  auto g = std::make_unique<Geometry>(Geometry{TriangleMesh(), material, false, spheres});
+  RTCGeometry geom = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_SPHERE_POINT);
+  auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT4,
+                                                        4 * sizeof(float), g->spheres.size()));
+  if (!v) throw std::runtime_error(*error_ + " (sphere buffer)");
+  for (std::size_t i = 0; i < g->spheres.size(); ++i) std::memcpy(v + 4 * i, g->spheres[i].data(), 16);
+  rtcSetGeometryMask(geom, kMaskSpray);
+  rtcCommitGeometry(geom);
+  const unsigned id = rtcAttachGeometry(scene_, geom);
+  rtcReleaseGeometry(geom);
   if (id != geometries_.size()) throw std::runtime_error("Embree: unexpected geometry id");
   geometries_.push_back(std::move(g));
   return id;
@@ -71,10 +87,21 @@ bool RayScene::intersect(const Vec3f& o, const Vec3f& d, float t_near, float t_f
   rtcIntersect1(scene_, &context, &rh);
   if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return false;
   const Geometry& g = *geometries_[rh.hit.geomID];
-  const auto& tri = g.mesh.triangles[rh.hit.primID];
-  const float u = rh.hit.u, v = rh.hit.v, w = 1 - u - v;
   hit->t = rh.ray.tfar;
   hit->position = o + rh.ray.tfar * d;
+  hit->material = g.material;
+  hit->water = g.water;
+  if (!g.spheres.empty()) {
+    const Eigen::Vector4f& s = g.spheres[rh.hit.primID];
+    Vec3f n = hit->position - s.head<3>();
+    const float len = n.norm();
+    n = len > 0 ? Vec3f(n / len) : Vec3f(-d);
+    hit->geometric_normal = hit->shading_normal = n;
+    hit->uv.setZero();
+    return true;
+  }
+  const auto& tri = g.mesh.triangles[rh.hit.primID];
+  const float u = rh.hit.u, v = rh.hit.v, w = 1 - u - v;
   // Our own winding convention (as compute_vertex_normals), not Embree's Ng sign.
   const Vec3f& p0 = g.mesh.vertices[tri[0]];
   hit->geometric_normal = (g.mesh.vertices[tri[1]] - p0).cross(g.mesh.vertices[tri[2]] - p0).normalized();
@@ -87,8 +114,6 @@ bool RayScene::intersect(const Vec3f& o, const Vec3f& d, float t_near, float t_f
     hit->uv = w * g.mesh.uv[tri[0]] + u * g.mesh.uv[tri[1]] + v * g.mesh.uv[tri[2]];
   else
     hit->uv.setZero();
-  hit->material = g.material;
-  hit->water = g.water;
   return true;
 }
 
@@ -114,15 +139,27 @@ std::size_t RayScene::triangle_count() const {
   return n;
 }
 
+std::size_t RayScene::sphere_count() const {
+  std::size_t n = 0;
+  for (const auto& g : geometries_) n += g->spheres.size();
+  return n;
+}
+
 void RayScene::bounds(Vec3f* lo, Vec3f* hi) const {
   const float inf = std::numeric_limits<float>::infinity();
   *lo = Vec3f(inf, inf, inf);
   *hi = -*lo;
   for (const auto& g : geometries_)
+  {
     for (const Vec3f& p : g->mesh.vertices) {
       *lo = lo->cwiseMin(p);
       *hi = hi->cwiseMax(p);
     }
+    for (const Eigen::Vector4f& s : g->spheres) {
+      *lo = lo->cwiseMin(Vec3f(s.head<3>()));
+      *hi = hi->cwiseMax(Vec3f(s.head<3>()));
+    }
+  }
 }
 
 }  // namespace vslsph::render

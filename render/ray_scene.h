@@ -21,7 +21,8 @@ namespace vslsph::render {
 inline constexpr unsigned kMaskOpaque = 1u;
 inline constexpr unsigned kMaskWater = 2u;
 inline constexpr unsigned kMaskGlass = 4u;
-inline constexpr unsigned kMaskAll = kMaskOpaque | kMaskWater | kMaskGlass;
+inline constexpr unsigned kMaskSpray = 8u;  ///< seen by camera and specular rays; casts no shadow
+inline constexpr unsigned kMaskAll = kMaskOpaque | kMaskWater | kMaskGlass | kMaskSpray;
 
 struct Hit {
   float t = 0;            ///< distance along the unit ray, m
@@ -44,6 +45,11 @@ class RayScene {
   /// `glass` under kMaskGlass, otherwise kMaskOpaque. Returns its geometry id.
   /// Call before commit().
   unsigned add_mesh(TriangleMesh mesh, int material, bool water, bool glass = false);
+  /// Adds spheres (x, y, z, radius in m; Embree sphere points) under
+  /// kMaskSpray with one material: the spray. Shadow and sky rays pass them
+  /// (fine spray scatters light forward rather than blocking it; as solid
+  /// balls they printed a hard shadow of every particle on the walls). Returns the geometry id. Call before commit().
+  unsigned add_spheres(const std::vector<Eigen::Vector4f>& spheres, int material);
   /// Builds the BVH. Throws std::runtime_error with Embree's message on failure.
   void commit();
 
@@ -53,14 +59,16 @@ class RayScene {
   bool occluded(const Vec3f& org, const Vec3f& dir, float t_near, float t_far, unsigned mask) const;
 
   std::size_t triangle_count() const;
+  std::size_t sphere_count() const;
   /// Axis-aligned bounds of all vertices (m).
   void bounds(Vec3f* lo, Vec3f* hi) const;
 
  private:
   struct Geometry {
-    TriangleMesh mesh;
+    TriangleMesh mesh;  ///< empty for spheres
     int material;
     bool water;
+    std::vector<Eigen::Vector4f> spheres;  ///< sphere points (centre, radius), m
   };
   RTCDevice device_ = nullptr;
   RTCScene scene_ = nullptr;

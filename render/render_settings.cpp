@@ -85,6 +85,7 @@ RenderSettings default_render_settings(const Scene& scene) {
   s.water.kind = MaterialKind::kDielectric;
   s.water.ior = 1.33f;
   s.water.absorption_per_m = Rgb(1.6f, 0.45f, 0.25f);
+  s.spray.color = Rgb(0.85f, 0.88f, 0.90f);
   s.obstacles.resize(scene.obstacles.size());
   for (std::size_t i = 0; i < s.obstacles.size(); ++i) {
     s.obstacles[i].material.color = Rgb(0.6f, 0.6f, 0.6f);
@@ -160,6 +161,13 @@ RenderSettings parse_render_settings(const Scene& scene, int width, int height) 
   if (r.has("water")) {
     JsonObject o = r.object("water");
     s.water = parse_material(o, s.water, true);
+    o.finish();
+  }
+  if (r.has("spray")) {
+    JsonObject o = r.object("spray");
+    s.spray = parse_material(o, s.spray, false);
+    s.spray_radius_scale = float(o.positive("radius_scale", s.spray_radius_scale));
+    if (s.spray_radius_scale > 4) o.fail("radius_scale", "expected a factor in (0, 4] on the spray points' radius");
     o.finish();
   }
   if (r.has("walls")) {

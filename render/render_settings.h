@@ -103,6 +103,10 @@ struct RenderSettings {
   SunDesc sun;
   SkyDesc sky;
   Material water;  ///< the fluid surface: dielectric
+  /// The spray points of the surface stage (surface/spray_points.h): diffuse
+  /// white, each drawn as a sphere of its radius times `spray_radius_scale`.
+  Material spray;
+  float spray_radius_scale = 1;
   GroundDesc ground;
   WallsDesc walls;
   std::vector<ObstacleLook> obstacles;  ///< one per scene obstacle

@@ -12,6 +12,7 @@
 #include "render/world_builder.h"
 #include "sim/json_reader.h"
 #include "sim/run.h"
+#include "surface/spray_points.h"
 #include "surface/triangle_mesh.h"
 
 namespace vslsph::render {
@@ -29,6 +30,14 @@ TriangleMesh load_fluid_mesh(const std::string& path) {
     mesh.triangles.push_back({std::uint32_t(f[0]), std::uint32_t(f[1]), std::uint32_t(f[2])});
   compute_vertex_normals(&mesh);
   return mesh;
+}
+
+std::vector<Eigen::Vector4f> load_spray(const std::string& path, float radius_scale) {
+  const SprayPoints in = read_spray_ply(path);
+  std::vector<Eigen::Vector4f> spheres(in.size());
+  for (std::size_t i = 0; i < in.size(); ++i)
+    spheres[i] = Eigen::Vector4f(in.position[i][0], in.position[i][1], in.position[i][2], radius_scale * in.radius[i]);
+  return spheres;
 }
 
 }  // namespace
@@ -63,15 +72,20 @@ RenderSummary render_frames(const Scene& scene, const RenderOptions& opt, Progre
     if (!file_exists(mesh_path))
       throw std::runtime_error(mesh_path + ": no surface mesh for frame " + std::to_string(frame) +
                                " (run `vslsph surface " + scene.file + " --mesh` first)");
+    // Spray points, when the surface stage wrote them (surface.spray "points").
+    const std::string spray_path = frame_path(out + "/spray", "spray", frame, "ply");
+    const bool spray = file_exists(spray_path);
     std::vector<std::string> inputs = static_inputs;
     inputs.push_back(mesh_path);
+    if (spray) inputs.push_back(spray_path);
     if (!opt.force && output_up_to_date(png_path, inputs)) {
       ++summary.frames_skipped;
       continue;
     }
     const auto frame_start = std::chrono::steady_clock::now();
     const TriangleMesh fluid = load_fluid_mesh(mesh_path);
-    const auto world = build_world(s, fluid, obstacles);
+    const auto world =
+        build_world(s, fluid, obstacles, spray ? load_spray(spray_path, s.spray_radius_scale) : std::vector<Eigen::Vector4f>{});
     const int done_before = summary.frames_written;
     const int remaining = last - frame + 1;
     double next_report = 0.1;  // within-frame progress every 10 %: a log line each in non-terminal output
@@ -107,8 +121,8 @@ RenderSummary render_frames(const Scene& scene, const RenderOptions& opt, Progre
       p.last_frame = last;
       p.fraction = double(frame - first + 1) / double(last - first + 1);
       p.eta_s = frame_seconds / summary.frames_written * (last - frame);
-      p.message = fmt::format("[render] frame {} -> {}: {} triangles, {}x{} at {} spp, {:.2f} s, {:.2f} Mrays/s",
-                              frame, png_path, world->rays.triangle_count(), s.width, s.height, s.spp, seconds,
+      p.message = fmt::format("[render] frame {} -> {}: {} triangles, {} spray points, {}x{} at {} spp, {:.2f} s, {:.2f} Mrays/s",
+                              frame, png_path, world->rays.triangle_count(), world->rays.sphere_count(), s.width, s.height, s.spp, seconds,
                               double(stats.primary_rays + stats.specular_rays + stats.shadow_rays) / 1e6 /
                                   std::max(stats.seconds, 1e-9));
       progress->update(p);

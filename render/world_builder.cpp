@@ -122,10 +122,14 @@ void add_walls(const RenderSettings& s, RenderWorld* w) {
 }
 
 std::unique_ptr<RenderWorld> build_world(const RenderSettings& s, const TriangleMesh& fluid,
-                                         const ObstacleAssets& obstacles) {
+                                         const ObstacleAssets& obstacles, const std::vector<Eigen::Vector4f>& spray) {
   auto w = std::make_unique<RenderWorld>();
   w->materials.push_back(s.water);
   if (!fluid.empty()) w->rays.add_mesh(fluid, 0, true);
+  if (!spray.empty()) {
+    w->materials.push_back(s.spray);
+    w->rays.add_spheres(spray, int(w->materials.size()) - 1);
+  }
   for (std::size_t i = 0; i < obstacles.meshes.size(); ++i) {
     Material m = i < obstacles.materials.size() ? obstacles.materials[i]
                  : i < s.obstacles.size()       ? s.obstacles[i].material

@@ -36,7 +36,9 @@ TriangleMesh to_render_mesh(const TriMesh& mesh);
 void add_walls(const RenderSettings& s, RenderWorld* world);
 
 /// Builds and commits the world; `fluid` may be empty (no water in the frame).
+/// `spray`: sphere points (centre, radius in m) drawn with s.spray.
 std::unique_ptr<RenderWorld> build_world(const RenderSettings& s, const TriangleMesh& fluid,
-                                         const ObstacleAssets& obstacles);
+                                         const ObstacleAssets& obstacles,
+                                         const std::vector<Eigen::Vector4f>& spray = {});
 
 }  // namespace vslsph::render

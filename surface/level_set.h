@@ -36,6 +36,7 @@
 #include <vector>
 
 #include "sim/io/particle_frame.h"
+#include "surface/spray_points.h"
 #include "surface/triangle_mesh.h"
 
 namespace vslsph {
@@ -66,11 +67,28 @@ struct LevelSetParams {
   /// samples are not all above iso + margin (interior) or all below
   /// iso - margin (nothing), surface/colour_field.h. >= 1: every block.
   double density_margin = 0.4;
+  /// kDensity: Gaussian blur of the signed distance band, droplet balls
+  /// included (OpenVDB tools::Filter::gaussian, half width blur_radius_m
+  /// rounded to whole voxels, at least one), not renormalised: it moves the
+  /// zero crossing by about curvature x width^2, which is what smooths a
+  /// churned surface. 0 iterations: none.
+  double blur_radius_m = 0;
+  int blur_iterations = 0;
   /// kDensity: a lone particle or a filament has C < iso (a lone particle's
   /// peak is 1 / pi) and would vanish, so every particle whose centre lies
   /// outside the colour-field surface adds a ball of this radius (m), a CSG
   /// union. 0: no droplets.
   double droplet_radius_m = 0;
+  /// kDensity: where those droplets go. kBalls: into the level set (above).
+  /// kPoints: the isolated ones, with fewer than spray_max_neighbors fluid +
+  /// boundary neighbours (the frame's `neighbors`), go not into the level set
+  /// but into SurfaceVolume::spray(), points of radius droplet_radius_m for
+  /// the renderer's spray (surface/spray_points.h); the others stay balls.
+  /// Ihmsen et al. 2012 ("Unified spray, foam and bubbles for particle-based
+  /// fluids", CGI) call a diffuse particle with fewer than 6 neighbours spray.
+  enum class Spray { kBalls, kPoints };
+  Spray spray = Spray::kBalls;
+  int spray_max_neighbors = 6;
   double voxel_size_m = 0.01;       ///< fixed for a whole sequence
   double radius_scale = 1.0;        ///< sphere radius = radius_scale * pscale
   double half_width_voxels = 3.0;   ///< narrow-band half width (OpenVDB's default)
@@ -99,7 +117,7 @@ struct RasterStats {
   double min_sphere_radius_m = 0, max_sphere_radius_m = 0;  ///< over all particles, m
   double rasterise_s = 0, filter_s = 0;                     ///< wall time, s
   std::size_t surface_blocks = 0, interior_blocks = 0;      ///< density: 8^3 blocks evaluated / filled
-  std::size_t droplets = 0;                                 ///< density: balls added (droplet_radius_m)
+  std::size_t droplets = 0;  ///< density: particles outside the colour-field surface (balls and spray points)
   double rebuild_s = 0, droplets_s = 0;  ///< density: of rasterise_s, the distance from C and the droplets, s
 };
 
@@ -115,6 +133,8 @@ class SurfaceVolume {
 
   double voxel_size_m() const;
   const RasterStats& stats() const;
+  /// The spray points (LevelSetParams::Spray::kPoints); empty otherwise.
+  const SprayPoints& spray() const;
   /// Trilinearly interpolated signed distance at a world point, m (negative
   /// inside; +/- half width far away).
   double signed_distance(const std::array<double, 3>& p_m) const;

@@ -4,6 +4,7 @@
 // except surface/vdb_info.cpp (it compiles slowly and needs ~2 GB).
 #include <openvdb/openvdb.h>
 #include <openvdb/tools/Composite.h>
+#include <openvdb/tools/Filter.h>
 #include <openvdb/tools/Interpolation.h>
 #include <openvdb/tools/ChangeBackground.h>
 #include <openvdb/tools/LevelSetFilter.h>
@@ -145,7 +146,7 @@ class DropletParticles {
 // SPH-averaged velocity sum_j V_j W v_j / C in the surface blocks; then the
 // droplets.
 FloatGrid::Ptr density_level_set(const ParticleFrame& frame, const LevelSetParams& params, Vec3SGrid::Ptr* vel,
-                                 RasterStats* stats) {
+                                 RasterStats* stats, SprayPoints* spray) {
   using FloatLeaf = FloatGrid::TreeType::LeafNodeType;
   using VecLeaf = Vec3SGrid::TreeType::LeafNodeType;
   const double dx = params.voxel_size_m;
@@ -254,6 +255,20 @@ FloatGrid::Ptr density_level_set(const ParticleFrame& frame, const LevelSetParam
     }
   }
   stats->droplets = drops.size();
+  if (params.spray == LevelSetParams::Spray::kPoints) {
+    // The isolated ones are spray; the others (a sheet one or two particles thick) stay water, as balls.
+    std::vector<std::size_t> balls;
+    for (std::size_t i : drops) {
+      if (!frame.neighbors.empty() && frame.neighbors[i] >= params.spray_max_neighbors) {
+        balls.push_back(i);
+        continue;
+      }
+      spray->position.push_back(frame.position[i]);
+      spray->radius.push_back(float(rd));
+      spray->velocity.push_back(frame.velocity.empty() ? std::array<float, 3>{0, 0, 0} : frame.velocity[i]);
+    }
+    drops.swap(balls);
+  }
   if (drops.empty()) {
     stats->droplets_s = seconds_since(t0);
     return sdf;
@@ -294,6 +309,7 @@ struct SurfaceVolume::Impl {
   FloatGrid::Ptr surface;
   Vec3SGrid::Ptr vel;  // null without velocity
   RasterStats stats;
+  SprayPoints spray;
   double radius_scale = 1;
 };
 
@@ -304,6 +320,7 @@ SurfaceVolume& SurfaceVolume::operator=(SurfaceVolume&&) noexcept = default;
 
 double SurfaceVolume::voxel_size_m() const { return impl_->surface->voxelSize()[0]; }
 const RasterStats& SurfaceVolume::stats() const { return impl_->stats; }
+const SprayPoints& SurfaceVolume::spray() const { return impl_->spray; }
 
 double SurfaceVolume::signed_distance(const std::array<double, 3>& p) const {
   openvdb::tools::GridSampler<FloatGrid, openvdb::tools::BoxSampler> sampler(*impl_->surface);
@@ -457,7 +474,14 @@ SurfaceVolume build_surface(const ParticleFrame& frame, const LevelSetParams& pa
     ++first_filter;
   }
   if (density && frame.size() > 0) {
-    impl->surface = density_level_set(frame, params, params.velocity ? &impl->vel : nullptr, &stats);
+    impl->surface = density_level_set(frame, params, params.velocity ? &impl->vel : nullptr, &stats, &impl->spray);
+    impl->surface->setGridClass(openvdb::GRID_LEVEL_SET);  // the filters' LevelSetTracker insists
+    if (params.blur_iterations > 0) {
+      // A Gaussian blur of the distance band, droplet balls included, as a plain grid filter: one pass per
+      // iteration, where LevelSetFilter's would renormalise and rebuild the band after every pass.
+      openvdb::tools::Filter<FloatGrid> blur(*impl->surface);
+      blur.gaussian(std::max(1, int(std::lround(params.blur_radius_m / params.voxel_size_m))), params.blur_iterations);
+    }
   } else if (frame.size() > 0) {
     FrameParticles particles(frame, params.radius_scale, grow_m, rmin_m);
     if (params.velocity) {

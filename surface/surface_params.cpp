@@ -60,6 +60,9 @@ SurfaceParams parse_surface_params(const Scene& scene) {
     p.level_set.method = density ? LevelSetParams::Method::kDensity : LevelSetParams::Method::kSpheres;
     p.level_set.filters = density ? std::vector<FilterStep>{} : default_filters(r);
     p.level_set.droplet_radius_m = density ? default_droplet_radii() * r : 0.0;
+    p.level_set.spray = density ? LevelSetParams::Spray::kPoints : LevelSetParams::Spray::kBalls;
+    p.level_set.blur_iterations = density ? 1 : 0;
+    p.level_set.blur_radius_m = r;
   };
   method_defaults();
   if (!scene.json.is_object() || !scene.json.contains("surface")) return p;
@@ -72,12 +75,27 @@ SurfaceParams parse_surface_params(const Scene& scene) {
     s.fail("droplet_radius", "expected the droplet ball radius in particle radii, a number in [0, 4]");
   if (p.level_set.droplet_radius_m > 0 && p.method != "density")
     s.fail("droplet_radius", "only the \"density\" method has droplets (the spheres method draws every particle)");
+  if (s.has("spray") && p.method != "density")
+    s.fail("spray", "only the \"density\" method has spray (the spheres method draws every particle)");
+  const std::string spray = s.choice("spray", "points", {"points", "balls"});
+  p.level_set.spray = spray == "points" ? LevelSetParams::Spray::kPoints : LevelSetParams::Spray::kBalls;
+  if (s.has("spray_neighbors") && p.level_set.spray != LevelSetParams::Spray::kPoints)
+    s.fail("spray_neighbors", "only spray \"points\" has a neighbour bound");
+  p.level_set.spray_max_neighbors = int(s.integer("spray_neighbors", p.level_set.spray_max_neighbors, 1, 1000));
   p.level_set.iso_fraction = s.number("iso", p.level_set.iso_fraction);
   if (!(p.level_set.iso_fraction > 0 && p.level_set.iso_fraction < 1))
     s.fail("iso", "expected the colour-field iso value, a number in (0, 1)");
   p.level_set.voxel_size_m = s.positive("voxel_size", p.level_set.voxel_size_m);
   p.level_set.radius_scale = s.positive("radius_scale", p.level_set.radius_scale);
   if (p.level_set.radius_scale > 10) s.fail("radius_scale", "expected a value in (0, 10] (sphere radius / pscale)");
+  if (s.has("blur")) {
+    if (p.method != "density") s.fail("blur", "only the \"density\" method has a blur (use filters)");
+    JsonObject b = s.object("blur");
+    p.level_set.blur_radius_m = b.positive("radii", p.level_set.blur_radius_m / r) * r;
+    if (p.level_set.blur_radius_m > 4 * r) b.fail("radii", "expected the blur's half width in particle radii, in (0, 4]");
+    p.level_set.blur_iterations = int(b.integer("iterations", p.level_set.blur_iterations, 0, 20));
+    b.finish();
+  }
   p.level_set.half_width_voxels = s.positive("half_width", p.level_set.half_width_voxels);
   if (p.level_set.half_width_voxels < 2 || p.level_set.half_width_voxels > 20)
     s.fail("half_width", "expected a narrow-band half width in [2, 20] voxels");

@@ -29,6 +29,9 @@ SurfaceSummary run_surface_stage(const Scene& scene, const SurfaceOptions& opt, 
   const std::string part_dir = (fs::path(dir) / "particles").string();
   const std::string surf_dir = (fs::path(dir) / "surface").string();
   const std::string mesh_dir = (fs::path(dir) / "mesh").string();
+  const std::string spray_dir = (fs::path(dir) / "spray").string();
+  const bool spray = params.level_set.method == LevelSetParams::Method::kDensity &&
+                     params.level_set.spray == LevelSetParams::Spray::kPoints && params.level_set.droplet_radius_m > 0;
 
   SurfaceSummary summary;
   summary.voxel_size_m = params.level_set.voxel_size_m;
@@ -39,7 +42,8 @@ SurfaceSummary run_surface_stage(const Scene& scene, const SurfaceOptions& opt, 
     const std::string in = frame_path(part_dir, "particles", frame, "vdb");
     const std::string vdb = frame_path(surf_dir, "surface", frame, "vdb");
     const std::string ply = frame_path(mesh_dir, "mesh", frame, "ply");
-    if (!opt.force && fs::exists(vdb) && (!mesh || fs::exists(ply))) {
+    const std::string spray_ply = frame_path(spray_dir, "spray", frame, "ply");
+    if (!opt.force && fs::exists(vdb) && (!mesh || fs::exists(ply)) && (!spray || fs::exists(spray_ply))) {
       ++summary.frames_skipped;
       continue;
     }
@@ -56,13 +60,15 @@ SurfaceSummary run_surface_stage(const Scene& scene, const SurfaceOptions& opt, 
       throw std::runtime_error(in + ": a " + std::to_string(particles.dimension) +
                                "D particle frame; the surface stage needs 3D frames");
     const SurfaceVolume surface = build_surface(particles, params.level_set);
-    surface.write_vdb(vdb, frame, particles.time_s, params.vdb);
+    // The VDB last: it marks the frame complete for the next run and for render.
+    if (spray) write_spray_ply(spray_ply, surface.spray());
     std::size_t triangles = 0;
     if (mesh) {
       const TriangleMesh m = surface.mesh(params.mesh_adaptivity);
       write_mesh_ply(ply, m);
       triangles = m.faces.size();
     }
+    surface.write_vdb(vdb, frame, particles.time_s, params.vdb);
     const RasterStats& s = surface.stats();
     summary.too_small += s.too_small;
     summary.particles += s.particles;
@@ -77,9 +83,10 @@ SurfaceSummary run_surface_stage(const Scene& scene, const SurfaceOptions& opt, 
       info.fraction = double(done + 1) / double(last - opt.first_frame + 1);
       info.eta_s = wall * (1 - info.fraction) / info.fraction;
       info.message = fmt::format(
-          "frame {:4d}  particles {}  sphere radius {:.4f}-{:.4f} m  voxels {}  {:.2f} MB{}  {:.2f} s", frame,
+          "frame {:4d}  particles {}  sphere radius {:.4f}-{:.4f} m  voxels {}  {:.2f} MB{}{}  {:.2f} s", frame,
           s.particles, s.min_sphere_radius_m, s.max_sphere_radius_m, surface.active_voxels(),
           double(fs::file_size(vdb)) / 1e6, mesh ? fmt::format("  triangles {}", triangles) : "",
+          spray ? fmt::format("  spray {}", surface.spray().size()) : "",
           std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
       if (s.too_small > 0)
         info.message += fmt::format(

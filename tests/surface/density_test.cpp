@@ -71,6 +71,24 @@ TEST(DensitySurface, RestingPoolIsFlatAndHoldsItsVolume) {
               (smean - top) / r, s.volume_m3() / fluid);
 }
 
+// surface.filters apply to the density method too (they used to stop the stage: OpenVDB's filters refused
+// the colour field's grid, which had no level-set class). Mean-curvature flow keeps a flat pool flat.
+TEST(DensitySurface, FiltersRunOnTheColourField) {
+  const float r = 0.01f;
+  const std::array<int, 3> n = {12, 6, 12};
+  const ParticleFrame f = test::lattice_block(n, r);
+  LevelSetParams p = density_params(0.5 * r);
+  FilterStep mc;
+  mc.kind = FilterStep::Kind::kMeanCurvature;
+  mc.iterations = 3;
+  p.filters = {mc};
+  const SurfaceVolume d = build_surface(f, p);
+  double mean = 0;
+  const double rms = top_rms(d, 2 * r * n[0], 2 * r * n[2], 2 * r * n[1], 0.37 * r, &mean);
+  EXPECT_LT(rms, 0.1 * r);
+  EXPECT_NEAR(mesh_signed_volume(d.mesh(0)) / (double(f.size()) * std::pow(2.0 * r, 3)), 1.0, 0.05);
+}
+
 TEST(DensitySurface, BallOfParticlesIsASphereOfItsVolume) {
   const float r = 0.01f;
   const double R = 14 * r;
@@ -116,6 +134,36 @@ TEST(DensitySurface, VelocityIsTheParticles) {
 // A lone particle: C peaks at (2 pscale)^3 W(0, h) = 1 / pi < 0.5 at any h (scale-free), so the colour
 // field alone has no surface there (splash droplets would vanish); the droplet ball gives it one of the
 // particle radius r, also when VSLSPH has grown its h (and pscale) by 1.5.
+// surface.spray "points": an isolated particle the colour field leaves outside goes to the spray points, with
+// its position, the droplet radius and its velocity, and stays out of the level set; the pool is unchanged.
+TEST(DensitySurface, SprayPointsTakeTheDropletsOutOfTheLevelSet) {
+  const float r = 0.01f;
+  ParticleFrame pool = test::lattice_block({8, 4, 8}, r);
+  ParticleFrame with_drop = pool;
+  test::add_particle(&with_drop, {0.08f, 0.3f, 0.08f}, r, 4 * r, 4 * r, {0.5f, 2.f, -1.f});
+  LevelSetParams p = density_params(0.5 * r);
+  p.spray = LevelSetParams::Spray::kPoints;
+  const SurfaceVolume s = build_surface(with_drop, p);
+  ASSERT_EQ(s.spray().size(), 1u);
+  EXPECT_EQ(s.stats().droplets, 1u);
+  EXPECT_EQ(s.spray().position[0], (std::array<float, 3>{0.08f, 0.3f, 0.08f}));
+  EXPECT_EQ(s.spray().velocity[0], (std::array<float, 3>{0.5f, 2.f, -1.f}));
+  EXPECT_FLOAT_EQ(s.spray().radius[0], float(p.droplet_radius_m));
+  EXPECT_GT(s.signed_distance({0.08, 0.3, 0.08}), 0) << "a spray point must not be drawn into the level set";
+  EXPECT_NEAR(s.volume_m3(), build_surface(pool, p).volume_m3(), 1e-9);
+  EXPECT_TRUE(build_surface(pool, p).spray().position.empty()) << "a pool has no spray";
+  // With as many neighbours as the bound (a particle of a thin sheet, not spray) it stays a ball of water.
+  ParticleFrame sheet = with_drop;
+  sheet.neighbors.back() = p.spray_max_neighbors;
+  const SurfaceVolume w = build_surface(sheet, p);
+  EXPECT_TRUE(w.spray().position.empty());
+  EXPECT_LT(w.signed_distance({0.08, 0.3, 0.08}), 0);
+  p.spray = LevelSetParams::Spray::kBalls;
+  const SurfaceVolume b = build_surface(with_drop, p);
+  EXPECT_TRUE(b.spray().position.empty());
+  EXPECT_LT(b.signed_distance({0.08, 0.3, 0.08}), 0) << "balls: the droplet is in the level set";
+}
+
 TEST(DensitySurface, LoneParticleIsADropletOfItsOwnRadius) {
   const float r = 0.01f;
   for (const float grow : {1.f, 1.5f}) {
