@@ -11,7 +11,12 @@
 #include "sim/json_reader.h"
 
 namespace vslsph {
+
 namespace {
+// Part of every scene's hash: change it whenever a default that changes simulated results changes (a solver's
+// force form, a kernel, a speed of sound), so that checkpoints and finished study runs of the old defaults
+// are refused instead of resumed under the new ones. 2026-12-16: grad-h force for VSLSPH.
+constexpr const char* kDefaultsEpoch = "defaults:2026-12-16";
 
 std::string fnv1a_hex(const std::string& text) {
   std::uint64_t h = 1469598103934665603ull;
@@ -177,7 +182,7 @@ Scene parse_scene(const std::string& text, const std::string& file) {
   if (!scene.json.is_object())
     throw InputError(file, "", "expected a JSON object at the top level, got " + json_type_name(scene.json));
   JsonObject root(scene.json, "", file);
-  scene.hash = fnv1a_hex(scene.json.dump());
+  scene.hash = fnv1a_hex(scene.json.dump() + kDefaultsEpoch);
   scene.name = root.string("name", std::filesystem::path(file).stem().string());
   if (scene.name.empty() || scene.name.find('/') != std::string::npos)
     root.fail("name", "expected a non-empty name without '/' (it names the output folder)");

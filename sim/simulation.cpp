@@ -394,7 +394,7 @@ int Simulation<D>::load_checkpoint(std::istream& in) {
   std::string hash(hash_len, '\0');
   r.bytes(hash.data(), hash_len, "the scene hash");
   if (hash != scene_.hash)
-    throw std::runtime_error("the checkpoint was written for another version of the scene file");
+    throw std::runtime_error("the checkpoint was written for another version of the scene file, or of vslsph's defaults");
   double time = 0;
   std::uint64_t step = 0, n = 0;
   std::int64_t removed = 0;

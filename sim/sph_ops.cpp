@@ -6,6 +6,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "sim/guard.h"
+
 namespace vslsph {
 
 template <int D>
@@ -142,7 +144,7 @@ Real cfl_time_step(const World<D>& w, Real acoustic_speed, Real dt_limit) {
   for (const auto& effect : w.effects) dt = std::min(dt, effect->max_dt(w));
   // A step below dt_min would break the CFL condition: refuse rather than take it.
   if (!(dt >= w.time.dt_min_s))
-    throw std::runtime_error("the stable step fell to " + std::to_string(dt) + " s, below time.dt_min = " +
+    throw GuardError("the stable step fell to " + std::to_string(dt) + " s, below time.dt_min = " +
                              std::to_string(w.time.dt_min_s) + " s, at t = " + std::to_string(w.time_s) +
                              " s (step " + std::to_string(w.step) + ", fastest particle " +
                              std::to_string(std::sqrt(v2)) + " m/s): the flow is blowing up, or lower time.dt_min");

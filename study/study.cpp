@@ -14,6 +14,7 @@
 
 #include "render/image.h"
 #include "render/preview/preview_stage.h"
+#include "sim/guard.h"
 #include "sim/io/atomic_file.h"
 #include "sim/io/particle_frame.h"
 #include "sim/json_reader.h"
@@ -135,10 +136,9 @@ StudySummary run_study(const StudyDesc& study, const StudyOptions& options, Prog
           summary.cancelled = true;
           break;
         }
-      } catch (const InputError&) {
-        throw;
-      } catch (const std::exception& e) {
-        // GuardError, the dt_min refusal, a NaN: the run's row says so, the study goes on.
+      } catch (const GuardError& e) {
+        // The guard (a NaN, a density or neighbour bound) or the dt_min refusal stopped the run: its row
+        // says so and the study goes on. Anything else (a full disk, a bad scene) ends the study.
         r.stable = false;
         r.reason = e.what();
       }

@@ -10,32 +10,39 @@
 namespace vslsph::study {
 
 double surge_front(const std::vector<std::array<float, 3>>& positions, const FrontOptions& o) {
-  std::vector<long> count;
-  std::vector<double> far;  // largest coordinate per bin
+  // Sparse bins (one far particle must not allocate the span to it): (bin, coordinate) pairs sorted by bin.
+  std::vector<std::pair<double, double>> binned;
+  binned.reserve(positions.size());
   for (const auto& p : positions) {
     const double x = p[o.axis];
     if (!std::isfinite(x) || x < o.origin_m) continue;
-    const std::size_t bin = std::size_t((x - o.origin_m) / o.bin_m);
-    if (bin >= count.size()) {
-      count.resize(bin + 1, 0);
-      far.resize(bin + 1, -std::numeric_limits<double>::infinity());
-    }
-    ++count[bin];
-    far[bin] = std::max(far[bin], x);
+    binned.emplace_back(std::floor((x - o.origin_m) / o.bin_m), x);
   }
-  if (count.empty()) return o.origin_m;
-  const long fullest = *std::max_element(count.begin(), count.end());
+  if (binned.empty()) return o.origin_m;
+  std::sort(binned.begin(), binned.end());
+  struct Bin {
+    double index;
+    long count;
+    double far;  // largest coordinate in the bin
+  };
+  std::vector<Bin> bins;
+  for (const auto& [b, x] : binned) {
+    if (bins.empty() || bins.back().index != b) bins.push_back({b, 0, x});
+    ++bins.back().count;
+    bins.back().far = std::max(bins.back().far, x);
+  }
+  long fullest = 0;
+  for (const Bin& b : bins) fullest = std::max(fullest, b.count);
   const long threshold = std::max(1L, long(std::ceil(o.min_fraction * double(fullest))));
   double front = o.origin_m;
   bool started = false;
-  int gap = 0;
-  for (std::size_t b = 0; b < count.size(); ++b) {
-    if (count[b] >= threshold) {
+  double last_full = 0;  // index of the last bin at or above the threshold
+  for (const Bin& b : bins) {
+    if (started && b.index - last_full - 1 > o.max_gap_bins) break;  // more empty or thin bins than allowed
+    if (b.count >= threshold) {
       started = true;
-      gap = 0;
-      front = far[b];
-    } else if (started && ++gap > o.max_gap_bins) {
-      break;
+      last_full = b.index;
+      front = b.far;
     }
   }
   return front;

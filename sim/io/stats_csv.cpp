@@ -29,15 +29,50 @@ std::string stats_csv_row(const FrameStats& s) {
   return row;
 }
 
+namespace {
+
+std::vector<std::string> split_csv(const std::string& line) {
+  std::vector<std::string> cells;
+  std::size_t begin = 0;
+  for (;;) {
+    const std::size_t comma = line.find(',', begin);
+    cells.push_back(line.substr(begin, comma == std::string::npos ? std::string::npos : comma - begin));
+    if (comma == std::string::npos) return cells;
+    begin = comma + 1;
+  }
+}
+
+}  // namespace
+
 std::vector<std::pair<int, std::string>> read_stats_rows(const std::string& path, const std::string& header) {
   std::vector<std::pair<int, std::string>> rows;
   std::ifstream in(path);
   std::string line;
-  if (!std::getline(in, line) || line != header) return rows;
+  if (!std::getline(in, line)) return rows;
+  // A file written by an older version (or for other effects) has other columns: its rows are carried over
+  // column by column, "nan" where the old file had no value, so that resuming keeps the earlier frames.
+  const std::vector<std::string> old_names = split_csv(line), new_names = split_csv(header);
+  if (old_names.empty() || old_names[0] != "frame") return rows;
+  std::vector<int> source(new_names.size(), -1);
+  for (std::size_t k = 0; k < new_names.size(); ++k)
+    for (std::size_t j = 0; j < old_names.size(); ++j)
+      if (old_names[j] == new_names[k]) source[k] = int(j);
   while (std::getline(in, line)) {
     try {
-      rows.emplace_back(std::stoi(line.substr(0, line.find(','))), line);
-    } catch (...) {
+      const int frame = std::stoi(line.substr(0, line.find(',')));
+      const std::vector<std::string> cells = split_csv(line);
+      if (cells.size() != old_names.size()) continue;  // a damaged row: recomputed
+      if (old_names == new_names) {
+        rows.emplace_back(frame, line);
+        continue;
+      }
+      std::string row;
+      for (std::size_t k = 0; k < new_names.size(); ++k) {
+        if (k) row += ',';
+        row += source[k] >= 0 ? cells[std::size_t(source[k])] : "nan";
+      }
+      rows.emplace_back(frame, row);
+    } catch (const std::exception&) {
     }
   }
   return rows;

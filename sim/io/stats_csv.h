@@ -23,8 +23,10 @@ std::vector<std::string> effect_keys(const World<D>& world) {
 }
 
 /// Reads back the rows of an existing stats.csv as text, keyed by frame
-/// (frame -> line), ignoring a missing file or one with another header
-/// (another version, or other effects). Rows that do not parse are dropped.
+/// (frame -> line), in the columns of `header`. A file with other columns
+/// (written by another version, or for other effects) is carried over column
+/// by column, "nan" where it has no value; a missing file or one that is not
+/// a stats.csv gives no rows. Rows that do not parse are dropped.
 std::vector<std::pair<int, std::string>> read_stats_rows(const std::string& path,
                                                          const std::string& header = stats_csv_header());
 void write_stats_csv(const std::string& path, const std::vector<std::pair<int, std::string>>& rows,

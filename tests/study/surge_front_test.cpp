@@ -66,6 +66,15 @@ TEST(SurgeFront, ThinTrailOfDropletsBelowTheDensityThresholdIsIgnored) {
   EXPECT_NEAR(surge_front(p, o), tip + 2 * kR * 20, 1e-6);
 }
 
+// One particle flung 1e30 m away (a blown-up run's frame) is spray like any other, and costs no memory:
+// the bins are sparse (a dense vector up to it would ask for 5e31 bins).
+TEST(SurgeFront, AFarParticleNeedsNoBinsUpToIt) {
+  auto p = surge_2d(1.0);
+  const double tip = last_x(p);
+  p.push_back({1e30f, 0.1f, 0.f});
+  EXPECT_NEAR(surge_front(p, options()), tip, 1e-6);
+}
+
 TEST(SurgeFront, AOneBinHoleIsBridgedAWiderGapIsNot) {
   auto p = surge_2d(1.0);
   const double tip = last_x(p);
