@@ -3,6 +3,7 @@
 #include <cmath>
 #include <limits>
 
+#include "sim/effects/viscosity_weiler2018.h"
 #include "sim/effects/viscosity_xsph.h"
 
 namespace vslsph {
@@ -51,7 +52,7 @@ Real ViscosityStandard<D>::max_dt(const World<D>& w) const {
 
 template <int D>
 std::unique_ptr<Effect<D>> make_viscosity(JsonObject& params, const Scene&) {
-  const std::string model = params.choice("model", "standard", {"standard", "xsph"});
+  const std::string model = params.choice("model", "standard", {"standard", "xsph", "weiler2018"});
   if (model == "xsph") {
     const Real epsilon = params.positive("epsilon", 0.05, true);
     const Real epsilon_boundary = params.positive("epsilon_boundary", 0, true);
@@ -61,6 +62,12 @@ std::unique_ptr<Effect<D>> make_viscosity(JsonObject& params, const Scene&) {
   }
   const Real nu = params.positive("nu", 1e-6, true);
   const Real nu_boundary = params.positive("nu_boundary", 0, true);
+  if (model == "weiler2018") {
+    const Real tolerance = params.positive("tolerance", 1e-3);
+    if (tolerance >= 1) params.fail("tolerance", "expected a relative residual in (0, 1)");
+    const int max_iterations = int(params.integer("max_iterations", 100, 1, 100000));
+    return std::make_unique<ViscosityWeiler2018<D>>(nu, nu_boundary, tolerance, max_iterations);
+  }
   return std::make_unique<ViscosityStandard<D>>(nu, nu_boundary);
 }
 

@@ -33,7 +33,8 @@ class ViscosityStandard final : public Effect<D> {
 
 /// Reads {"model": "standard", "nu": m^2/s, "nu_boundary": m^2/s}, or
 /// {"model": "xsph", "epsilon": [0, 1], "epsilon_boundary": [0, 1]}
-/// (sim/effects/viscosity_xsph.h).
+/// (sim/effects/viscosity_xsph.h), or {"model": "weiler2018", "nu", "nu_boundary",
+/// "tolerance": (0, 1), "max_iterations": >= 1} (sim/effects/viscosity_weiler2018.h).
 template <int D>
 std::unique_ptr<Effect<D>> make_viscosity(JsonObject& params, const Scene& scene);
 
