@@ -4,6 +4,7 @@
 #include "sim/effects/drag_quadratic.h"
 #include "sim/effects/surface_tension_akinci2013.h"
 #include "sim/effects/viscosity_standard.h"
+#include "sim/effects/vorticity_confinement_macklin2013.h"
 #include "sim/solver.h"
 #include "sim/solvers/dfsph/dfsph.h"
 #include "sim/solvers/iisph/iisph.h"
@@ -43,6 +44,7 @@ std::vector<std::pair<const char*, EffectCreator<D>>> effect_table() {
       {"viscosity", [](JsonObject& p, const Scene& s) { return make_viscosity<D>(p, s); }},
       {"surface_tension", [](JsonObject& p, const Scene& s) { return make_surface_tension<D>(p, s); }},
       {"drag", [](JsonObject& p, const Scene& s) { return make_drag<D>(p, s); }},
+      {"vorticity", [](JsonObject& p, const Scene& s) { return make_vorticity<D>(p, s); }},
   };
 }
 
