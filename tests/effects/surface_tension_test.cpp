@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <string>
 #include <vector>
 
@@ -168,6 +169,92 @@ TEST(SurfaceTensionAkinci2013, CubeRelaxesTowardSphere3D) {
   const Scene scene = parse_scene(blob_scene(3, 0.05, 0.0025, 0.5, 0.5, R"({"method": "dfsph"})"), "cube.json");
   // A cube of 20^3 particle centres: 1.072 (1.083 for the solid cube less the half-spacing rim).
   expect_relaxes(relax<3>(scene, 10, false), 1.072, 1.01, 0.005, "3D gyration ratio");
+}
+
+// Rayleigh's n = 2 mode of a 2D drop: omega^2 = n (n^2 - 1) sigma / (rho R^3). gamma is not sigma (the
+// header), so sigma is measured by Laplace's law on two drops at rest: the mean WCSPH pressure within R/2 of
+// the centre is p_in = p_bulk + sigma / R (2D), where p_bulk balances the cohesion's attraction inside the
+// bulk, so sigma = (p_1 - p_2) / (1 / R_1 - 1 / R_2). Each drop (a square relaxed to a disc) is then
+// squeezed by v += A (x, -y) and its period, from the sign changes of Ixx - Iyy, is compared with Rayleigh's.
+struct Drop {
+  double radius = 0, p_in = 0, rho_in = 0;  // m, Pa (2D: N/m), kg/m^2
+  double period = 0;                        // s, measured; 0 if under 3 sign changes were seen
+};
+
+Drop oscillate_drop(double edge, double expected_period, double speed_of_sound = 3) {
+  const Scene scene = parse_scene(blob_scene(2, edge, 0.0025, 0.5, 4.0,
+                                             R"({"method": "wcsph", "speed_of_sound": )" +
+                                                 std::to_string(speed_of_sound) + "}"),
+                                  "drop.json");
+  Simulation<2> sim(scene);
+  World<2>& w = sim.world();
+  FrameAccumulator acc;
+  sim.advance_to(1.5, &acc);
+  auto centre = [&] {
+    Vec<2> c = Vec<2>::Zero();
+    for (const Vec<2>& x : w.fluid.x) c += x;
+    return Vec<2>(c / double(w.fluid.size()));
+  };
+  const double n = double(w.fluid.size());
+  Drop d;
+  d.radius = std::sqrt(n * w.spacing() * w.spacing() / kPi);
+  const Vec<2> c = centre();
+  int inside = 0;
+  for (std::size_t i = 0; i < w.fluid.size(); ++i)
+    if ((w.fluid.x[i] - c).norm() < 0.5 * d.radius) {
+      d.p_in += w.fluid.p[i];
+      d.rho_in += w.fluid.rho[i];
+      ++inside;
+    }
+  if (inside == 0) return d;
+  d.p_in /= inside;
+  d.rho_in /= inside;
+  // A strain rate A deforms the drop by about A / omega (relative): a few per cent.
+  const double strain = 0.03 * 2 * kPi / expected_period;
+  for (std::size_t i = 0; i < w.fluid.size(); ++i) {
+    const Vec<2> r = w.fluid.x[i] - c;
+    w.fluid.v[i] += strain * Vec<2>(r[0], -r[1]);
+  }
+  auto anisotropy = [&] {
+    const Vec<2> cc = centre();
+    double q = 0;
+    for (const Vec<2>& x : w.fluid.x) q += (x - cc)[0] * (x - cc)[0] - (x - cc)[1] * (x - cc)[1];
+    return q / n;
+  };
+  const double t0 = w.time_s, sample = expected_period / 40;
+  std::vector<double> changes;
+  double last = anisotropy();
+  for (int k = 1; k <= 200 && changes.size() < 4; ++k) {
+    sim.advance_to(t0 + k * sample, &acc);
+    const double now = anisotropy();
+    if (std::getenv("VSLSPH_PRINT_DROP")) std::printf("t %.4f q %.4g\n", t0 + k * sample, now);
+    if ((last < 0) != (now < 0)) changes.push_back(t0 + (k - 1 + last / (last - now)) * sample);
+    last = now;
+  }
+  if (changes.size() >= 3) d.period = 2 * (changes.back() - changes.front()) / double(changes.size() - 1);
+  return d;
+}
+
+// Fails today (docs/scene-format.md): the drops oscillate, but their periods scale about as R^0.9, not
+// Rayleigh's R^1.5. Disabled until the model or the measurement is understood; run with
+// --gtest_also_run_disabled_tests --gtest_filter='*Rayleigh*'.
+TEST(SurfaceTensionAkinci2013, DISABLED_DropletOscillatesAtRayleighsPeriod2D) {
+  const double c = std::getenv("VSLSPH_DROP_C") ? std::atof(std::getenv("VSLSPH_DROP_C")) : 3.0;  // m/s
+  // 40 x 40 and 24 x 24 particles; 0.5 s is a first guess of the period, for the sampling only.
+  const Drop big = oscillate_drop(0.1, 0.5, c), small = oscillate_drop(0.06, 0.5 * std::pow(0.6, 1.5), c);
+  const double sigma = (big.p_in - small.p_in) / (1 / big.radius - 1 / small.radius);
+  ASSERT_GT(sigma, 0) << "the smaller drop's pressure is not higher: p " << big.p_in << ", " << small.p_in;
+  for (const Drop& d : {big, small}) {
+    const double rayleigh = 2 * kPi / std::sqrt(6 * sigma / (1000 * std::pow(d.radius, 3)));
+    std::printf("drop R %.4f m: p_in %.4g N/m, rho_in %.4f rho0, period %.4f s, Rayleigh %.4f s (sigma %.4g N)\n",
+                d.radius, d.p_in, d.rho_in / 1000, d.period, rayleigh, sigma);
+    ASSERT_GT(d.period, 0) << "R " << d.radius << " m: no oscillation seen";
+    EXPECT_NEAR(d.period / rayleigh, 1, 0.2) << "R " << d.radius << " m: measured " << d.period << " s, Rayleigh "
+                                             << rayleigh << " s";
+  }
+  const double scaling = big.period / small.period, expected = std::pow(big.radius / small.radius, 1.5);
+  std::printf("period ratio %.3f, Rayleigh's (R1 / R2)^1.5 %.3f\n", scaling, expected);
+  EXPECT_NEAR(scaling / expected, 1, 0.2);
 }
 
 }  // namespace
