@@ -8,6 +8,8 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "sim/io/stats_csv.h"
 #include "sim/run.h"
@@ -102,6 +104,47 @@ TEST(EffectRegistry, StatsCsvColumnsFollowTheScene) {
     EXPECT_EQ(header.find("effect_") != std::string::npos, expect_column) << header;
   }
   fs::remove_all(dir);
+}
+
+// Every effect the registry knows, each alone: built from its scene key, one timed column named after the key,
+// and a step that runs; the implicit viscosity and vorticity confinement included.
+TEST(EffectRegistry, EachEffectAloneGetsItsColumn) {
+  for (const auto& [effects, key] : std::vector<std::pair<std::string, std::string>>{
+           {R"({"viscosity": {"model": "weiler2018", "nu": 1e-3, "tolerance": 1e-4, "max_iterations": 50}})",
+            "viscosity"},
+           {R"({"viscosity": {"model": "xsph"}})", "viscosity"},
+           {R"({"vorticity": {"model": "confinement", "epsilon": 0.01}})", "vorticity"},
+           {R"({"surface_tension": {"gamma": 0.1}})", "surface_tension"},
+           {R"({"drag": {}})", "drag"}}) {
+    Simulation<2> sim(parse_scene(tank_2d(effects), "tank.json"));
+    ASSERT_EQ(sim.world().effects.size(), 1u) << effects;
+    EXPECT_EQ(sim.world().effects[0]->key(), key);
+    FrameAccumulator acc;
+    sim.advance_to(0.01, &acc);
+    EXPECT_EQ(stats_csv_header(effect_keys(sim.world())), stats_csv_header() + ",effect_" + key + "_s");
+    ASSERT_EQ(sim.frame_stats(1, acc).effect_s.size(), 1u);
+    EXPECT_GT(sim.frame_stats(1, acc).effect_s[0], 0) << effects;
+  }
+}
+
+// Bad parameters of the new effects name the file, the field and what was expected.
+TEST(EffectRegistry, BadParametersNameTheField) {
+  for (const auto& [effects, field] : std::vector<std::pair<std::string, std::string>>{
+           {R"({"viscosity": {"model": "weiler2018", "tolerance": 2}})", "effects.viscosity.tolerance"},
+           {R"({"viscosity": {"model": "weiler2018", "max_iterations": 0}})", "effects.viscosity.max_iterations"},
+           {R"({"viscosity": {"model": "weiler2018", "epsilon": 0.1}})", "effects.viscosity.epsilon"},
+           {R"({"viscosity": {"model": "implicit"}})", "effects.viscosity.model"},
+           {R"({"vorticity": {}})", "effects.vorticity.epsilon"},
+           {R"({"vorticity": {"epsilon": -1}})", "effects.vorticity.epsilon"},
+           {R"({"vorticity": {"model": "micropolar", "epsilon": 1}})", "effects.vorticity.model"}}) {
+    try {
+      Simulation<2> sim(parse_scene(tank_2d(effects), "tank.json"));
+      ADD_FAILURE() << effects << " was accepted";
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.file(), "tank.json");
+      EXPECT_EQ(e.field(), field) << e.what();
+    }
+  }
 }
 
 }  // namespace
