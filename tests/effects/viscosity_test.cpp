@@ -15,6 +15,7 @@
 #include <cstdio>
 #include <memory>
 #include <random>
+#include <string>
 
 #include "sim/effects/viscosity_standard.h"
 #include "sim/effects/viscosity_weiler2018.h"
@@ -154,6 +155,84 @@ TEST(Viscosity, DISABLED_StandardJitterSweep) {
     std::printf("jitter %.2f spacings: 2D %.3f (0 deg) %.3f (45 deg) mean %.3f; 3D %.3f %.3f mean %.3f (x nu k^2)\n",
                 jitter, r0 / (kNu * kK2), r45 / (kNu * kK2), (r0 + r45) / 2 / (kNu * kK2), r3 / (kNu * kK2),
                 r3_45 / (kNu * kK2), (0.6 * r3 + 0.4 * r3_45) / (kNu * kK2));
+  }
+}
+
+}  // namespace
+}  // namespace vslsph
+
+namespace vslsph {
+namespace {
+
+/// Initial decay rate of v = e_t sin(k n . x) under the standard operator over the particles at `x`
+/// (masses `m`, support 2 spacings of `spacing`), as a multiple of nu k^2: the Rayleigh quotient
+/// -sum m (L v) . v / (nu k^2 sum m v . v) over the particles `keep` selects, for wavelength 20 spacings.
+template <typename Keep>
+double rayleigh_quotient(const VecArray<2>& x, const std::vector<Real>& m, double spacing, double theta, Keep keep) {
+  World<2> w;
+  w.particle_radius = spacing / 2;
+  w.fluid.resize(x.size());
+  const double k = 2 * kPi / (20 * spacing), nu = 1e-3;
+  const Vec<2> n(-std::sin(theta), std::cos(theta)), t(std::cos(theta), std::sin(theta));
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    w.fluid.x[i] = x[i];
+    w.fluid.mass[i] = m[i];
+    w.fluid.h[i] = w.fluid.h0[i] = 2 * spacing;
+    w.fluid.rho[i] = w.rest_density;
+    w.fluid.v[i] = std::sin(k * n.dot(x[i])) * t;
+    w.fluid.id[i] = Index(i);
+  }
+  w.boundary_grid.build(w.boundary.x, w.boundary.h);
+  update_neighbors(w);
+  compute_density(w);
+  std::fill(w.fluid.a.begin(), w.fluid.a.end(), Vec<2>::Zero());
+  ViscosityStandard<2>(nu, 0).add_acceleration(w);
+  double num = 0, den = 0;
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    if (!keep(x[i])) continue;
+    num += m[i] * w.fluid.a[i].dot(w.fluid.v[i]);
+    den += m[i] * w.fluid.v[i].squaredNorm();
+  }
+  return -num / (nu * k * k * den);
+}
+
+// Not in the fast set: how disordered a flowing SPH fluid is, seen by the standard operator. The Rayleigh
+// quotient (the initial decay rate of a shear wave, x nu k^2), averaged over wave directions 0, 45, 90 and
+// 135 degrees, on jittered lattices (to compare with the measured decay rates) and on the stirred box of
+// tests/effects/vorticity_test.cpp after 0.6 s of WCSPH flow. Run: build/tests/effect_tests
+// --gtest_also_run_disabled_tests --gtest_filter='*RayleighQuotientOfAFlowingFluid*'
+TEST(Viscosity, DISABLED_RayleighQuotientOfAFlowingFluid) {
+  auto mean_over_directions = [](const VecArray<2>& x, const std::vector<Real>& m, double spacing, auto keep) {
+    double sum = 0;
+    for (int a = 0; a < 4; ++a) sum += rayleigh_quotient(x, m, spacing, a * kPi / 4, keep);
+    return sum / 4;
+  };
+  for (const double jitter : {0.0, 0.05, 0.15, 0.3, 0.45}) {
+    const Lattice<2> l = make_lattice<2>(60, 0, jitter);
+    const double margin = 4 * kSpacing;
+    auto keep = [&](const Vec<2>& p) {
+      return p[0] > margin && p[1] > margin && p[0] < l.edge - margin && p[1] < l.edge - margin;
+    };
+    std::printf("lattice, jitter %.2f spacings: %.3f nu k^2\n", jitter,
+                mean_over_directions(l.world.fluid.x, l.world.fluid.mass, kSpacing, keep));
+  }
+  const std::string scene = R"({"name": "stirred", "dimension": 2, "particle_radius": 0.004, "gravity": [0, 0],
+    "domain": {"min": [0, 0], "max": [0.2, 0.2]}, "fluid": [{"box": {"min": [0, 0], "max": [0.2, 0.2]}}],
+    "time": {"end": 1.0, "fps": 10, "cfl": 0.4, "dt_max": 0.002},
+    "solver": {"method": "wcsph", "speed_of_sound": 4}, "effects": {"viscosity": {"nu": 1e-3}}})";
+  Simulation<2> sim(parse_scene(scene, "stirred.json"));
+  World<2>& w = sim.world();
+  for (std::size_t i = 0; i < w.fluid.size(); ++i) {
+    const Vec<2> x = w.fluid.x[i] / 0.2;
+    w.fluid.v[i] = 0.2 * Vec<2>(std::sin(kPi * x[0]) * std::cos(kPi * x[1]), -std::cos(kPi * x[0]) * std::sin(kPi * x[1]));
+  }
+  FrameAccumulator acc;
+  const double margin = 4 * w.spacing();
+  auto keep = [&](const Vec<2>& p) { return p[0] > margin && p[1] > margin && p[0] < 0.2 - margin && p[1] < 0.2 - margin; };
+  for (const double t : {0.0, 0.3, 0.6, 1.0}) {
+    if (t > 0) sim.advance_to(t, &acc);
+    std::printf("stirred box (WCSPH) at %.1f s: %.3f nu k^2\n", t,
+                mean_over_directions(w.fluid.x, w.fluid.mass, w.spacing(), keep));
   }
 }
 
