@@ -5,7 +5,7 @@
 // (round r steps variant 1, 2, ... each `steps` steps) so that machine noise
 // spreads over all of them. Prints ms/step (mean over rounds, and the min and
 // max round), the effect's own share of the step time (world.effect_s) and
-// the ratio to the no-effect variant.
+// the ratio to the no-effect variant; for the implicit viscosity its CG iterations per step.
 // Run: build/bench/effects_bench [SCENE.json] [--warmup S] [--rounds N] [--steps K]
 // (default scenes/demo_dam_break.json: 4096 particles, VSLSPH).
 #include <chrono>
@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "sim/effects/viscosity_weiler2018.h"
 #include "sim/scene.h"
 #include "sim/simulation.h"
 
@@ -29,6 +30,7 @@ struct Variant {
   std::vector<double> round_ms;  // ms/step of each round
   double step_s = 0, effect_s = 0;
   long steps = 0;
+  long cg_iterations = -1;  // the implicit viscosity's CG iterations so far (warm-up included); -1: none
 };
 
 int run(int argc, char** argv) {
@@ -87,6 +89,9 @@ int run(int argc, char** argv) {
       const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       double after = 0;
       for (double t : w.effect_s) after += t;
+      if (!w.effects.empty())
+        if (const auto* weiler = dynamic_cast<const ViscosityWeiler2018<3>*>(w.effects[0].get()))
+          v.cg_iterations = weiler->total_iterations();
       v.round_ms.push_back(1e3 * s / steps);
       v.step_s += s;
       v.effect_s += after - before;
@@ -101,8 +106,12 @@ int run(int argc, char** argv) {
     double lo = v.round_ms[0], hi = v.round_ms[0];
     for (double m : v.round_ms) lo = std::min(lo, m), hi = std::max(hi, m);
     const double ms = 1e3 * v.step_s / double(v.steps), effect_ms = 1e3 * v.effect_s / double(v.steps);
-    std::printf("%-30s %9.3f %9.3f %9.3f %12.3f %8.1f%% %9.3f\n", v.label.c_str(), ms, lo, hi, effect_ms,
+    std::printf("%-30s %9.3f %9.3f %9.3f %12.3f %8.1f%% %9.3f", v.label.c_str(), ms, lo, hi, effect_ms,
                 100 * effect_ms / ms, ms / none_ms);
+    if (v.cg_iterations >= 0)
+      std::printf("  (CG %.1f iterations/step over %llu steps)", double(v.cg_iterations) / double(v.sim->world().step),
+                  static_cast<unsigned long long>(v.sim->world().step));
+    std::printf("\n");
   }
   return 0;
 }
