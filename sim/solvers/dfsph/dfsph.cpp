@@ -25,28 +25,29 @@ Dfsph<D>::Dfsph(JsonObject& params, const Scene&)
 }
 
 // source_[i]: divergence solve: max(Drho_i, 0) dt / rho0 (dimensionless), zero for sparse particles;
-// density solve: max(rho*_i - rho0, 0) / rho0.
+// density solve: max(rho*_i - rho0, 0) / rho0. Fluid pairs read the step's m_j gradW_ij (grad_);
+// the walls are static, so their sum is rho0 v_i . sum_b V_b gradW_ib, one dot product with the
+// boundary gradient compute_density cached, instead of a loop over the wall neighbours.
 template <int D>
 void Dfsph<D>::compute_source(World<D>& w, Real dt, bool divergence) {
   const FluidParticles<D>& f = w.fluid;
-  const BoundaryParticles<D>& b = w.boundary;
   const Real rho0 = w.rest_density;
   const Index min_neighbors = D == 3 ? 20 : 7;
   const std::ptrdiff_t sn = std::ptrdiff_t(f.size());
+  const Index* const offset = w.fluid_neighbors.offset.data();
+  const Index* const index = w.fluid_neighbors.index.data();
+  const Vec<D>* const grad = grad_.data();
+  const Vec<D>* const v = v_.data();
 #pragma omp parallel for schedule(static)
   for (std::ptrdiff_t i = 0; i < sn; ++i) {
     if (divergence && neighbor_count_[i] < min_neighbors) {
       source_[i] = 0;
       continue;
     }
+    const Vec<D> vi = v[i];
     Real drho = 0;
-    for (const Index* jt = w.fluid_neighbors.begin(i); jt != w.fluid_neighbors.end(i); ++jt) {
-      const Index j = *jt;
-      drho += f.mass[j] * (v_[i] - v_[j]).dot(fluid_pair_gradient(w, std::size_t(i), jt));
-    }
-    for (const Index* kt = w.boundary_neighbors.begin(i); kt != w.boundary_neighbors.end(i); ++kt) {
-      drho += rho0 * b.volume[*kt] * v_[i].dot(boundary_pair_gradient(w, std::size_t(i), kt));
-    }
+    for (Index e = offset[i]; e < offset[i + 1]; ++e) drho += (vi - v[index[e]]).dot(grad[e]);
+    drho += rho0 * vi.dot(boundary_volume_gradient(w, std::size_t(i)));
     if (divergence) source_[i] = std::max(drho, Real(0)) * dt / rho0;
     else source_[i] = std::max(f.rho[i] + dt * drho - rho0, Real(0)) / rho0;
   }
@@ -71,17 +72,17 @@ int Dfsph<D>::solve(World<D>& w, Real dt, bool divergence) {
   const Real scale = rho0 / (dt * dt);
   const Real warm_scale = divergence ? 1 / dt : 1 / (dt * dt);
   // Velocity correction for k_i = kappa_i / rho_i (m^(2+D) / (kg s^2)).
+  const Index* const offset = w.fluid_neighbors.offset.data();
+  const Index* const index = w.fluid_neighbors.index.data();
+  const Vec<D>* const grad = grad_.data();
   auto correct = [&](const std::vector<Real>& k) {
+    const Real* const kk = k.data();
 #pragma omp parallel for schedule(static)
     for (std::ptrdiff_t i = 0; i < sn; ++i) {
+      const Real ki = kk[i];
       Vec<D> dv = Vec<D>::Zero();
-      for (const Index* jt = w.fluid_neighbors.begin(i); jt != w.fluid_neighbors.end(i); ++jt) {
-        const Index j = *jt;
-        const Real kij = k[i] + k[j];
-        if (kij == 0) continue;
-        dv -= (f.mass[j] * kij) * fluid_pair_gradient(w, std::size_t(i), jt);
-      }
-      if (k[i] != 0) dv -= (rho0 * k[i]) * boundary_volume_gradient(w, std::size_t(i));
+      for (Index e = offset[i]; e < offset[i + 1]; ++e) dv -= (ki + kk[index[e]]) * grad[e];
+      dv -= (rho0 * ki) * boundary_volume_gradient(w, std::size_t(i));
       v_[i] += dt * dv;
     }
   };
@@ -130,6 +131,7 @@ StepReport Dfsph<D>::step(World<D>& w, Real dt_limit_s) {
   kappa_.resize(n);
   source_.resize(n);
   neighbor_count_.resize(n);
+  grad_.resize(w.fluid_neighbors.total());
   StepReport report;
   if (n == 0) {
     report.dt_s = std::min(w.time.dt_max_s, dt_limit_s);
@@ -145,6 +147,7 @@ StepReport Dfsph<D>::step(World<D>& w, Real dt_limit_s) {
     Real sum_sq = 0;
     for (const Index* jt = w.fluid_neighbors.begin(i); jt != w.fluid_neighbors.end(i); ++jt) {
       const Vec<D> g = f.mass[*jt] * fluid_pair_gradient(w, std::size_t(i), jt);
+      grad_[std::size_t(jt - w.fluid_neighbors.index.data())] = g;
       sum += g;
       sum_sq += g.squaredNorm();
     }

@@ -64,6 +64,9 @@ class Dfsph final : public Solver<D> {
   int last_density_iterations_ = 0, last_divergence_iterations_ = 0;
   // Scratch.
   VecArray<D> v_;
+  /// m_j gradW_ij per entry of world.fluid_neighbors (kg/m^(D+1)), filled with alpha once per step
+  /// and read by every iteration of both solves.
+  VecArray<D> grad_;
   std::vector<Real> alpha_, kappa_, source_, total_;
   std::vector<Index> neighbor_count_;
 };
