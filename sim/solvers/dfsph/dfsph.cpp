@@ -22,14 +22,18 @@ Dfsph<D>::Dfsph(JsonObject& params, const Scene&)
       divergence_(IterationControl::read(params, "divergence_", 0.1, 1)) {
   divergence_solver_ = params.boolean("divergence_solver", true);
   warm_start_ = params.boolean("warm_start", false);
+  warm_fraction_ = params.number("warm_start_fraction", warm_fraction_);
+  if (!(warm_fraction_ > 0 && warm_fraction_ <= 1))
+    params.fail("warm_start_fraction", "expected a share of the last kappa in (0, 1]");
 }
 
 // source_[i]: divergence solve: max(Drho_i, 0) dt / rho0 (dimensionless), zero for sparse particles;
 // density solve: max(rho*_i - rho0, 0) / rho0. Fluid pairs read the step's m_j gradW_ij (grad_);
 // the walls are static, so their sum is rho0 v_i . sum_b V_b gradW_ib, one dot product with the
 // boundary gradient compute_density cached, instead of a loop over the wall neighbours.
+// In the same pass, kappa_[i] = scale source_[i] alpha_i / rho_i (the next iteration's k_i = kappa_i / rho_i).
 template <int D>
-void Dfsph<D>::compute_source(World<D>& w, Real dt, bool divergence) {
+void Dfsph<D>::compute_source(World<D>& w, Real dt, bool divergence, Real scale) {
   const FluidParticles<D>& f = w.fluid;
   const Real rho0 = w.rest_density;
   const Index min_neighbors = D == 3 ? 20 : 7;
@@ -42,6 +46,7 @@ void Dfsph<D>::compute_source(World<D>& w, Real dt, bool divergence) {
   for (std::ptrdiff_t i = 0; i < sn; ++i) {
     if (divergence && neighbor_count_[i] < min_neighbors) {
       source_[i] = 0;
+      kappa_[i] = 0;
       continue;
     }
     const Vec<D> vi = v[i];
@@ -50,6 +55,7 @@ void Dfsph<D>::compute_source(World<D>& w, Real dt, bool divergence) {
     drho += rho0 * vi.dot(boundary_volume_gradient(w, std::size_t(i)));
     if (divergence) source_[i] = std::max(drho, Real(0)) * dt / rho0;
     else source_[i] = std::max(f.rho[i] + dt * drho - rho0, Real(0)) / rho0;
+    kappa_[i] = scale * source_[i] * alpha_[i] / f.rho[i];
   }
 }
 
@@ -75,7 +81,9 @@ int Dfsph<D>::solve(World<D>& w, Real dt, bool divergence) {
   const Index* const offset = w.fluid_neighbors.offset.data();
   const Index* const index = w.fluid_neighbors.index.data();
   const Vec<D>* const grad = grad_.data();
-  auto correct = [&](const std::vector<Real>& k) {
+  // With `accumulate`, total[i] += k[i] in the same pass.
+  std::vector<Real>& total = total_;  // kappa / rho, summed over the warm start and the iterations
+  auto correct = [&](const std::vector<Real>& k, bool accumulate) {
     const Real* const kk = k.data();
 #pragma omp parallel for schedule(static)
     for (std::ptrdiff_t i = 0; i < sn; ++i) {
@@ -84,30 +92,25 @@ int Dfsph<D>::solve(World<D>& w, Real dt, bool divergence) {
       for (Index e = offset[i]; e < offset[i + 1]; ++e) dv -= (ki + kk[index[e]]) * grad[e];
       dv -= (rho0 * ki) * boundary_volume_gradient(w, std::size_t(i));
       v_[i] += dt * dv;
+      if (accumulate) total[i] += ki;
     }
   };
-  std::vector<Real>& total = total_;  // kappa / rho, summed over the warm start and the iterations
   total.assign(n, Real(0));
-  compute_source(w, dt, divergence);
+  compute_source(w, dt, divergence, scale);
   // Warm start only where there is something to correct (as SPlisHSPlasH): a
   // last-step kappa re-applied to a particle that is no longer compressed
   // would push it apart again every step, since the clamped solver never pulls back.
   if (warm) {
 #pragma omp parallel for schedule(static)
     for (std::ptrdiff_t i = 0; i < sn; ++i) total[i] = source_[i] > 0 ? warm_fraction_ * (*warm)[i] * warm_scale / f.rho[i] : Real(0);
-    correct(total);
-    compute_source(w, dt, divergence);
+    correct(total, false);
+    compute_source(w, dt, divergence, scale);
   }
   Real error = mean_of(source_);
   int it = 0;
   while (it < control.max_iterations && (it < control.min_iterations || error > control.max_error)) {
-#pragma omp parallel for schedule(static)
-    for (std::ptrdiff_t i = 0; i < sn; ++i) {
-      kappa_[i] = scale * source_[i] * alpha_[i] / f.rho[i];
-      total[i] += kappa_[i];
-    }
-    correct(kappa_);
-    compute_source(w, dt, divergence);
+    correct(kappa_, true);
+    compute_source(w, dt, divergence, scale);
     error = mean_of(source_);
     ++it;
   }

@@ -18,9 +18,10 @@
 // push apart; the free surface has no deficit error), and a particle with fewer than 20 (3D) / 7 (2D)
 // neighbours takes no part in the divergence solve. With warm_start, both solvers start from the sum of
 // the last step's kappas (Bender & Koschier 2017, Sec. 4.4), stored dt-free (kappa dt^2, kappa^v dt) and
-// kept with the particles (re-sorting, removal, checkpoints), half of it re-applied (SPlisHSPlasH's
-// factor 0.5). Off by default: in a resting 2D tank it kept the water moving (largest speed 0.14 m/s
-// after 2 s; with the whole kappa sum kinetic energy grew to 2.2 J/m; docs/solvers.md).
+// kept with the particles (re-sorting, removal, checkpoints), a share warm_start_fraction of it
+// re-applied. Default share 0.25, not SPlisHSPlasH's 0.5: in a resting 2D tank 0.5 kept the water
+// moving (largest speed 0.31 m/s at 4 s, 1.0: 0.35 m/s) where 0.25 lets it settle as without a warm
+// start (docs/solvers.md).
 //
 // Scene parameters ("solver": {"method": "dfsph", ...}):
 //   max_error_percent               density target, % of rho0, default 0.1 (docs/solvers.md)
@@ -29,6 +30,7 @@
 //   divergence_max_error_percent    mean Drho dt / rho0 target, %, default 0.1 (SPlisHSPlasH's maxErrorV)
 //   divergence_min_iterations / divergence_max_iterations   default 1 / 100
 //   warm_start                      default false
+//   warm_start_fraction             share of the last kappa re-applied, in (0, 1], default 0.25
 
 #include <vector>
 
@@ -55,11 +57,11 @@ class Dfsph final : public Solver<D> {
  private:
   /// One solve (density or divergence). Returns the iteration count.
   int solve(World<D>& w, Real dt, bool divergence);
-  void compute_source(World<D>& w, Real dt, bool divergence);
+  void compute_source(World<D>& w, Real dt, bool divergence, Real scale);
 
   IterationControl density_, divergence_;
   bool divergence_solver_ = true, warm_start_ = false;
-  Real warm_fraction_ = Real(0.5);  ///< share of the last kappa a warm start re-applies
+  Real warm_fraction_ = Real(0.25);  ///< share of the last kappa a warm start re-applies
   Real last_density_error_ = 0;
   int last_density_iterations_ = 0, last_divergence_iterations_ = 0;
   // Scratch.
