@@ -269,6 +269,9 @@ Scene parse_scene(const std::string& text, const std::string& file) {
   scene.time.dt_min_s = time.positive("dt_min", 1e-6);
   scene.time.dt_max_s = time.positive("dt_max", 5e-3);
   if (scene.time.dt_max_s < scene.time.dt_min_s) time.fail("dt_max", "expected dt_max >= dt_min");
+  scene.time.dt_first_s = time.positive("dt_first", 0, true);
+  if (time.has("dt_first") && !(scene.time.dt_first_s >= scene.time.dt_min_s && scene.time.dt_first_s <= scene.time.dt_max_s))
+    time.fail("dt_first", "expected a first step in [dt_min, dt_max] seconds");
   time.finish();
 
   if (root.has("solver")) {

@@ -34,6 +34,9 @@ struct TimeDesc {
   Real cfl = 0.4;             ///< CFL number: dt <= cfl * particle diameter / max speed
   Real dt_min_s = 1e-6;       ///< smallest step, s: a CFL step below it stops the run with an error
   Real dt_max_s = 5e-3;       ///< largest step, s
+  /// Largest first step, s ("dt_first"); 0: derived when the simulation is
+  /// built (cfl * spacing / the scene's reference speed, see cfl_time_step).
+  Real dt_first_s = 0;
 };
 
 /// Bounds the run-time guard checks after every step (sim/guard.h): crossing

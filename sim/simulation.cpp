@@ -10,6 +10,7 @@
 
 #include "sim/guard.h"
 #include "sim/seeding.h"
+#include "sim/solvers/wcsph/wcsph.h"
 #include "sim/sph_ops.h"
 
 namespace vslsph {
@@ -17,7 +18,8 @@ namespace {
 
 constexpr char kCheckpointMagic[8] = {'V', 'S', 'L', 'S', 'P', 'H', 'C', 'K'};
 // Version 2: emitter state (next particle id, layers emitted) after the solver state.
-constexpr std::uint32_t kCheckpointVersion = 3;  // 3: carried per-particle attributes
+// 3: carried per-particle attributes; 4: the step growth reference before the solver state.
+constexpr std::uint32_t kCheckpointVersion = 4;
 
 template <typename T>
 void put(std::ostream& out, const T& value) {
@@ -81,6 +83,14 @@ class CheckpointReader {
   bool known_ = false;
 };
 
+/// Largest |a| over the particles, m/s^2 (a: the total acceleration of the last step).
+template <int D>
+Real max_acceleration(const FluidParticles<D>& f) {
+  Real a2 = 0;
+  for (const Vec<D>& a : f.a) a2 = std::max(a2, a.squaredNorm());
+  return std::sqrt(a2);
+}
+
 }  // namespace
 
 template <int D>
@@ -93,6 +103,14 @@ Simulation<D>::Simulation(const Scene& scene, const std::string& solver_override
   w.particle_radius = scene.particle_radius;
   w.gravity = to_vec<D>(scene.gravity);
   w.time = scene.time;
+  // The first step: the CFL step of the fastest flow the scene can produce
+  // (free fall from its highest fluid, or its fastest inflow), which the
+  // step from rest cannot see yet; then kStepGrowth per step (sph_ops.h).
+  if (w.time.dt_first_s <= 0) {
+    const Real v_ref = reference_speed(scene);
+    w.time.dt_first_s = v_ref > 0 ? std::min(w.time.dt_max_s, w.time.cfl * scene.spacing() / v_ref) : w.time.dt_max_s;
+    w.time.dt_first_s = std::max(w.time.dt_first_s, w.time.dt_min_s);
+  }
   w.kernel = Kernel<D>(scene.kernel);
   solver_ = make_solver<D>(scene, solver_override);
   w.effects = make_effects<D>(scene);
@@ -155,6 +173,9 @@ StepReport Simulation<D>::step(Real dt_limit_s) {
   report.retries = retries;
   w.time_s += report.dt_s;
   w.last_dt_s = report.dt_s;
+  // A step cut short by the frame end does not lower the growth reference; a
+  // retried one does (the cap hit says the longer step was too long).
+  if (retries > 0 || report.dt_s < dt_limit_s) w.dt_growth_ref_s = report.dt_s;
   ++w.step;
   step_times_.solver_s += seconds_since(stage_start);
   check_guard(w, scene_.guard, max_neighbors_, solver_->name());
@@ -232,6 +253,7 @@ StepReport Simulation<D>::step(Real dt_limit_s) {
     for (Emitter<D>& e : emitters_) e.emit(w.time_s, mass, scene_.support(), w.rest_density, &w.fluid, &next_id_);
     if (w.fluid.size() > before) ++w.storage_generation;
   }
+  w.last_accel_max = max_acceleration(w.fluid);
   step_times_.post_s += seconds_since(stage_start);
   if (observer_) observer_(w, report.dt_s);
   return report;
@@ -360,6 +382,7 @@ void Simulation<D>::save_checkpoint(std::ostream& out, int frame) const {
     put(out, c.fill);
     put_array(out, c.values);
   }
+  put(out, double(w.dt_growth_ref_s));
   std::ostringstream solver_state;
   solver_->save_state(solver_state);
   const std::string blob = solver_state.str();
@@ -451,6 +474,9 @@ int Simulation<D>::load_checkpoint(std::istream& in) {
     r.get(c.fill, "a carried-attribute fill value");
     r.array(c.values, n, "carried attribute " + c.name);
   }
+  double growth_ref = 0;
+  r.get(growth_ref, "the step growth reference");
+  if (!(growth_ref >= 0 && growth_ref <= 1e9)) r.corrupt("step growth reference", growth_ref, "a step of 0-1e9 s");
   std::uint64_t blob_size = 0;
   r.get(blob_size, "the solver state size");
   r.need(blob_size, "the solver state");
@@ -493,6 +519,8 @@ int Simulation<D>::load_checkpoint(std::istream& in) {
   solver_->load_state(solver_state);
   for (std::size_t k = 0; k < emitters_.size(); ++k) emitters_[k].set_layers_emitted(layers[k]);
   world_.fluid = std::move(f);
+  world_.dt_growth_ref_s = Real(growth_ref);
+  world_.last_accel_max = max_acceleration(world_.fluid);
   next_id_ = Index(next_id);
   world_.time_s = time;
   world_.step = step;

@@ -136,7 +136,14 @@ Real cfl_time_step(const World<D>& w, Real acoustic_speed, Real dt_limit) {
   }
   const Real dx = w.spacing();
   Real dt = w.time.dt_max_s;
-  if (v2 > 0) dt = std::min(dt, w.time.cfl * dx / std::sqrt(v2));
+  // Look-ahead: the step must keep dt (v + a dt) <= cfl dx, with a the larger of
+  // this step's non-pressure acceleration and the last step's total one, so a
+  // fluid at rest (v = 0) or a flow being accelerated is not stepped as if v
+  // stayed. The positive root of a dt^2 + v dt - cfl dx, in a form without
+  // cancellation: 2 cfl dx / (v + sqrt(v^2 + 4 a cfl dx)).
+  const Real speed = std::sqrt(v2), accel = std::max(std::sqrt(a2), w.last_accel_max);
+  const Real reach = w.time.cfl * dx;
+  if (speed > 0 || accel > 0) dt = std::min(dt, 2 * reach / (speed + std::sqrt(v2 + 4 * accel * reach)));
   if (acoustic_speed > 0) dt = std::min(dt, w.time.cfl * dx / acoustic_speed);
   if (a2 > 0) dt = std::min(dt, Real(0.25) * std::sqrt(dx / std::sqrt(a2)));
   for (const auto& effect : w.effects) dt = std::min(dt, effect->max_dt(w));
@@ -146,6 +153,11 @@ Real cfl_time_step(const World<D>& w, Real acoustic_speed, Real dt_limit) {
                              std::to_string(w.time.dt_min_s) + " s, at t = " + std::to_string(w.time_s) +
                              " s (step " + std::to_string(w.step) + ", fastest particle " +
                              std::to_string(std::sqrt(v2)) + " m/s): the flow is blowing up, or lower time.dt_min");
+  // Growth limit: the first step is at most dt_first, each later one at most
+  // kStepGrowth times the last (never below dt_min, which the bound above met).
+  const Real cap = w.dt_growth_ref_s > 0 ? kStepGrowth * w.dt_growth_ref_s
+                                         : (w.time.dt_first_s > 0 ? w.time.dt_first_s : dt);
+  dt = std::min(dt, std::max(cap, w.time.dt_min_s));
   return std::min(dt, dt_limit);
 }
 

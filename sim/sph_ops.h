@@ -27,12 +27,21 @@ void compute_nonpressure_acceleration(World<D>& world);
 template <int D>
 Real max_speed(const World<D>& world);
 
-/// The CFL step: cfl * (2 r) / v_max, also bounded by cfl * (2 r) / c when an
-/// acoustic speed c > 0 is given (weakly compressible solvers) and by
-/// 0.25 sqrt(2 r / a_max) (Monaghan 1992's force criterion; 2 r is the
-/// kernel's smoothing scale h/2 at the default support of 4 r), by the effects'
-/// limits, at most dt_max and dt_limit (the frame end). Throws std::runtime_error
-/// when it falls below dt_min: a shorter step is refused, never clamped up.
+/// Largest ratio of a step to the last one (cfl_time_step's growth limit).
+/// The pressure solvers' warm starts and predictions assume the step changes
+/// little between steps; 1.1 still doubles the step in 8 steps.
+constexpr Real kStepGrowth = Real(1.1);
+
+/// The CFL step with look-ahead: the largest dt with dt (v_max + a dt) <= cfl (2 r),
+/// a the larger of the non-pressure acceleration and world.last_accel_max (the
+/// last step's total); also bounded by cfl * (2 r) / c when an acoustic speed
+/// c > 0 is given (weakly compressible solvers) and by 0.25 sqrt(2 r / a_max)
+/// (Monaghan 1992's force criterion; 2 r is the kernel's smoothing scale h/2 at
+/// the default support of 4 r), by the effects' limits, at most dt_max and
+/// dt_limit (the frame end). Throws std::runtime_error when it falls below
+/// dt_min: a shorter step is refused, never clamped up. Then the growth limit:
+/// at most time.dt_first for the first step (world.dt_growth_ref_s == 0; no
+/// limit if dt_first is 0), else kStepGrowth * world.dt_growth_ref_s.
 template <int D>
 Real cfl_time_step(const World<D>& world, Real acoustic_speed, Real dt_limit);
 

@@ -95,6 +95,13 @@ struct World {
   /// Size of the last completed step, s (0 before the first): effects whose
   /// form needs a step size (XSPH) read it, as SPlisHSPlasH's do.
   Real last_dt_s = 0;
+  /// The step the growth limit grows from, s: the last step not cut short by a
+  /// frame end (a step retried at half length counts at that length); 0 before
+  /// the first step. Checkpointed.
+  Real dt_growth_ref_s = 0;
+  /// Largest total acceleration (pressure included) of the last step, m/s^2:
+  /// the look-ahead of cfl_time_step. Recomputed from fluid.a on resume.
+  Real last_accel_max = 0;
 
   Real spacing() const { return 2 * particle_radius; }
 };

@@ -89,7 +89,7 @@ const Fixture& fixture() {
   return f;
 }
 
-// Byte offsets of the format-3 fields (sim/simulation.cpp save_checkpoint).
+// Byte offsets of the format-4 fields (sim/simulation.cpp save_checkpoint).
 std::size_t hash_len(const std::string& c) {
   std::uint32_t h = 0;
   std::memcpy(&h, c.data() + 16, 4);

@@ -7,7 +7,7 @@
 
 namespace vslsph {
 
-Real default_speed_of_sound(const Scene& scene) {
+Real reference_speed(const Scene& scene) {
   const std::size_t dims = scene.gravity.size();
   Real g2 = 0;
   for (Real g : scene.gravity) g2 += g * g;
@@ -45,9 +45,10 @@ Real default_speed_of_sound(const Scene& scene) {
     v_max = std::max(v_max, e.speed_m_s);
   }
   // The fastest flow: free fall from the highest fluid, or an initial or inflow speed.
-  const Real v_ref = std::max(std::sqrt(2 * g_norm * height), v_max);
-  return std::max(Real(10) * v_ref, Real(1));
+  return std::max(std::sqrt(2 * g_norm * height), v_max);
 }
+
+Real default_speed_of_sound(const Scene& scene) { return std::max(Real(10) * reference_speed(scene), Real(1)); }
 
 Real EquationOfState::pressure(Real rho) const {
   const Real ratio = rho / rest_density;

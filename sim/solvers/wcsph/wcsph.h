@@ -43,10 +43,13 @@ struct EquationOfState {
   static EquationOfState read(JsonObject& params, const Scene& scene, const char* default_kind);
 };
 
-/// The default speed of sound of a scene, m/s: 10 v_ref, at least 1 m/s, where
-/// v_ref is the larger of sqrt(2 |g| H), H the height of the highest fluid block
-/// or emitter above the domain's floor measured against g (any axis), and the
-/// fastest initial block velocity or emitter speed.
+/// The fastest flow a scene can produce, m/s: the larger of sqrt(2 |g| H), H the
+/// height of the highest fluid block or emitter above the domain's floor
+/// measured against g (any axis), and the fastest initial block velocity or
+/// emitter speed. 0 for a scene at rest without gravity.
+Real reference_speed(const Scene& scene);
+
+/// The default speed of sound of a scene, m/s: 10 reference_speed, at least 1 m/s.
 Real default_speed_of_sound(const Scene& scene);
 
 /// Adds the symmetric pressure acceleration of pressures world.fluid.p to world.fluid.a.
