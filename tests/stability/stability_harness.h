@@ -14,11 +14,14 @@
 // docs/stability.md and in the test's list of known failures: they run and
 // print every time, and a known failure that starts passing fails the test.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
 #include <functional>
 #include <memory>
 #include <string>
@@ -28,6 +31,7 @@
 #include "sim/scene.h"
 #include "sim/seeding.h"
 #include "sim/simulation.h"
+#include "tests/stability/known_failures.h"
 
 namespace vslsph {
 namespace stability {
@@ -125,7 +129,9 @@ Worst run_case(Simulation<D>& sim, Real t_end, const Bounds& bounds,
         worst.finite = false;
         fail("non-finite particle " + std::to_string(f.id[i]));
       }
-      worst.density_ratio = std::max(worst.density_ratio, f.rho[i] / w.rest_density);
+      // rho is computed at the start of a step: the first step's is the input's
+      // (a seeded lattice, or particles a test placed), not the solver's doing.
+      if (worst.steps > 1) worst.density_ratio = std::max(worst.density_ratio, f.rho[i] / w.rest_density);
       if (i < listed)
         worst.neighbors = std::max(worst.neighbors, long(w.fluid_neighbors.count(i) + w.boundary_neighbors.count(i)));
       worst.h_min_ratio = std::min(worst.h_min_ratio, f.h[i] / f.h0[i]);
@@ -166,10 +172,6 @@ inline std::string solver_json(const std::string& solver, Real speed_of_sound = 
   return params + "}";
 }
 
-/// A known failure: case, solver and why (docs/stability.md has the figures).
-struct Known {
-  const char *name, *solver, *why;
-};
 
 /// Prints the worst values and checks the result: a pass, or a failure that
 /// the list `known` records (which then must still fail).
@@ -184,12 +186,56 @@ inline void report(const char* name, const std::string& solver, const Worst& wor
   for (const Known& entry : known)
     if (std::string(entry.name) == name && solver == entry.solver) k = &entry;
   if (k) {
+    // A known failure is still finite and leak-free: a NaN or a leak is a new failure.
+    EXPECT_TRUE(worst.finite && worst.outside == 0 && worst.in_obstacle == 0)
+        << name << " / " << solver << ": a known failure got worse: " << worst.first_failure;
     EXPECT_FALSE(worst.first_failure.empty()) << name << " / " << solver
                                               << ": a known failure now passes: update the list and docs/stability.md";
     std::printf("[stability] known failure (docs/stability.md): %s\n", k->why);
   } else {
     EXPECT_TRUE(worst.first_failure.empty()) << name << " / " << solver << ": " << worst.first_failure;
   }
+}
+
+inline std::string num(Real v) { return std::to_string(v); }
+
+// A walled 2D scene, r = 5 mm, nu = 1e-4 m^2/s, dt_max as given.
+inline std::string scene_2d(const std::string& solver, Real width, Real height, const std::string& fluid, Real end_s,
+                     Real dt_max, const std::string& extra = "") {
+  return R"({"dimension": 2, "particle_radius": 0.005, "domain": {"min": [0, 0], "max": [)" + num(width) + ", " +
+         num(height) + R"(]}, "fluid": )" + fluid + extra + R"(, "time": {"end": )" + num(end_s) + R"(, "dt_max": )" +
+         num(dt_max) + R"(}, "solver": )" + solver_json(solver) +
+         R"(, "effects": {"viscosity": {"nu": 1e-4}}})";
+}
+
+// A walled 3D scene, r = 10 mm.
+inline std::string scene_3d(const std::string& solver, const std::string& domain, const std::string& fluid, Real end_s,
+                     const std::string& extra = "") {
+  return R"({"dimension": 3, "particle_radius": 0.01, "domain": )" + domain + R"(, "fluid": )" + fluid + extra +
+         R"(, "time": {"end": )" + num(end_s) + R"(, "dt_max": 0.001}, "solver": )" + solver_json(solver) +
+         R"(, "effects": {"viscosity": {"nu": 1e-4}}})";
+}
+
+/// Builds `json`, lets `prepare` edit the simulation, runs and reports it.
+template <int D>
+void run(const char* name, const std::string& solver, const std::string& json, Real end_s,
+         const std::function<void(Simulation<D>&)>& prepare = {}) {
+  Simulation<D> sim(parse_scene(json, std::string(name) + ".json"));
+  if (prepare) prepare(sim);
+  report(name, solver, run_case<D>(sim, end_s, Bounds::for_dimension(D)), known_failures());
+}
+
+// A closed box mesh [lo, hi] (m), outward normals, written as OBJ.
+inline std::string write_box_obj(const std::string& name, const Vec3& lo, const Vec3& hi) {
+  const std::filesystem::path path = std::filesystem::temp_directory_path() / (name + "_" + std::to_string(::getpid()) + ".obj");
+  std::ofstream out(path);
+  for (int k = 0; k < 8; ++k) {
+    const int x = (k == 1 || k == 2 || k == 5 || k == 6), y = (k == 2 || k == 3 || k == 6 || k == 7), z = k >= 4;
+    out << "v " << (x ? hi : lo).x() << " " << (y ? hi : lo).y() << " " << (z ? hi : lo).z() << "\n";
+  }
+  out << "f 1 3 2\nf 1 4 3\nf 5 6 7\nf 5 7 8\nf 1 2 6\nf 1 6 5\n"
+         "f 4 8 7\nf 4 7 3\nf 1 5 8\nf 1 8 4\nf 2 3 7\nf 2 7 6\n";
+  return path.string();
 }
 
 }  // namespace stability

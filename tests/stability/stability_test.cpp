@@ -51,17 +51,10 @@ std::vector<Case> cases() {
   };
 }
 
-// Cases a solver is known to fail, with the reason (docs/stability.md).
-const std::vector<stability::Known> kKnown = {
-    {"jet", "vslsph",
-     "rho/rho0 1.37 at the 10 m/s impact: VSLSPH's default linear EOS (the paper's) is softer than Tait at "
-     "large compression; with \"eos\": \"tait\" it reaches 1.24, WCSPH's 1.23"},
-};
-
 void run_all(const Case& c) {
   for (const char* solver : kSolvers) {
     Simulation<2> sim(parse_scene(scene_json(solver, c.fluid, c.end_s, c.width, c.height), "stability.json"));
-    stability::report(c.name, solver, stability::run_case(sim, c.end_s, stability::Bounds{}), kKnown);
+    stability::report(c.name, solver, stability::run_case(sim, c.end_s, stability::Bounds{}), stability::known_failures());
   }
 }
 
