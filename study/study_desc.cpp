@@ -11,6 +11,7 @@
 #include "sim/json_reader.h"
 #include "sim/scene.h"
 #include "sim/solver.h"
+#include "sim/solvers/dfsph/dfsph.h"
 #include "sim/solvers/wcsph/wcsph.h"
 
 namespace vslsph::study {
@@ -259,10 +260,11 @@ std::vector<RunSpec> expand_runs(const StudyDesc& s) {
                 run.dt_request = std::isnan(fixed_dt) ? "cfl" : number_text(fixed_dt);
                 label += "_dt" + run.dt_request;
                 if (!std::isnan(fixed_dt)) {
-                  // A fixed step: dt_max = dt and the CFL relaxed to 1 (unless the cfl axis sets it);
-                  // stats.csv's dt_mean tells whether the CFL bound still cut it.
+                  // A fixed step: dt_max = dt and the CFL relaxed to 1, DFSPH's to the most it
+                  // accepts (unless the cfl axis sets it); stats.csv's dt_mean tells whether the
+                  // CFL bound still cut it.
                   time["dt_max"] = fixed_dt;
-                  time["cfl"] = 1.0;
+                  time["cfl"] = run.method == "dfsph" ? double(Dfsph<2>::kMaxCfl) : 1.0;
                   time["dt_min"] = std::min(time.value("dt_min", 1e-6), fixed_dt / 10);
                 }
               } else {

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "sim/json_reader.h"
 #include "tests/stability/stability_harness.h"
 
 namespace vslsph {
@@ -42,12 +43,28 @@ TEST(Stability, CoincidentParticles) {
 }
 
 // A CFL number of 1.0 (the largest accepted) on a small 2D dam break: a 0.2 x
-// 0.4 m column in a 0.6 x 0.5 m tank, dt_max 5 ms, 0.5 s.
+// 0.4 m column in a 0.6 x 0.5 m tank, dt_max 5 ms, 0.5 s. DFSPH, which blew up
+// there (rho/rho0 1.31; at CFL 0.7 an energy excess of 1234 %), refuses a CFL
+// above Dfsph::kMaxCfl up front, naming the field.
+std::string dam_break_at_cfl(const std::string& solver, Real cfl) {
+  std::string json = scene_2d(solver, 0.6, 0.5, R"([{"box": {"min": [0, 0], "max": [0.2, 0.4]}}])", 0.5, 0.005);
+  json.replace(json.find("\"dt_max\""), 0, "\"cfl\": " + num(cfl) + ", ");
+  return json;
+}
+
 TEST(Stability, DamBreakAtCfl1) {
   for (const char* solver : kSolvers) {
-    std::string json = scene_2d(solver, 0.6, 0.5, R"([{"box": {"min": [0, 0], "max": [0.2, 0.4]}}])", 0.5, 0.005);
-    json.replace(json.find("\"dt_max\""), 0, "\"cfl\": 1.0, ");
-    run<2>("cfl-1", solver, json, 0.5);
+    if (std::string(solver) == "dfsph") {
+      try {
+        Simulation<2> sim(parse_scene(dam_break_at_cfl(solver, 1.0), "cfl-1.json"));
+        ADD_FAILURE() << "DFSPH accepted CFL 1.0";
+      } catch (const InputError& e) {
+        EXPECT_EQ(e.field(), "time.cfl") << e.what();
+      }
+      run<2>("cfl-0.6", solver, dam_break_at_cfl(solver, 0.6), 0.5);
+      continue;
+    }
+    run<2>("cfl-1", solver, dam_break_at_cfl(solver, 1.0), 0.5);
   }
 }
 

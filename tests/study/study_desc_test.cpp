@@ -70,7 +70,7 @@ TEST(StudyDesc, AxesExpandAndAnAxisThatDoesNotApplyIsNotRepeated) {
   const RunSpec& fixed = runs[10];
   EXPECT_EQ(fixed.label, "dfsph_dt0.001_tol0.1");
   EXPECT_EQ(fixed.scene["time"]["dt_max"], 1e-3);
-  EXPECT_EQ(fixed.scene["time"]["cfl"], 1.0);
+  EXPECT_EQ(fixed.scene["time"]["cfl"], 0.6) << "DFSPH's fixed steps relax the CFL to Dfsph::kMaxCfl";
   EXPECT_EQ(runs[12].scene["solver"]["pressure_force"], "eq17");
 }
 

@@ -17,11 +17,17 @@ Real mean_of(const std::vector<Real>& v) {
 }  // namespace
 
 template <int D>
-Dfsph<D>::Dfsph(JsonObject& params, const Scene&)
+Dfsph<D>::Dfsph(JsonObject& params, const Scene& scene)
     : density_(IterationControl::read(params, "", 0.1, 2)),
       divergence_(IterationControl::read(params, "divergence_", 0.1, 1)) {
   divergence_solver_ = params.boolean("divergence_solver", true);
   warm_start_ = params.boolean("warm_start", false);
+  // Above kMaxCfl the step is refused up front rather than run into a blow-up
+  // (issue 12: CFL 1.0 diverged on a 59k dam break; docs/stability.md).
+  if (scene.time.cfl > kMaxCfl)
+    throw InputError(scene.file, "time.cfl",
+                     "DFSPH is unstable at CFL " + std::to_string(scene.time.cfl) + "; expected at most " +
+                         std::to_string(kMaxCfl) + " with solver dfsph (docs/stability.md)");
 }
 
 // source_[i]: divergence solve: max(Drho_i, 0) dt / rho0 (dimensionless), zero for sparse particles;

@@ -40,6 +40,10 @@ namespace vslsph {
 template <int D>
 class Dfsph final : public Solver<D> {
  public:
+  /// Largest CFL number (time.cfl) accepted: measured on the suite's 2D dam
+  /// break, 0.6 passes and 0.7 and 1.0 fail (docs/stability.md).
+  static constexpr Real kMaxCfl = Real(0.6);
+
   Dfsph(JsonObject& params, const Scene& scene);
   Dfsph(const IterationControl& density, const IterationControl& divergence, bool divergence_solver,
         bool warm_start)
