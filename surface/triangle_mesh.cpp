@@ -2,10 +2,12 @@
 
 #include <cstring>
 #include <fstream>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 
 #include "sim/io/atomic_file.h"
+#include "sim/mesh/ply_reader.h"
 
 namespace vslsph {
 
@@ -46,60 +48,14 @@ void write_mesh_ply(const std::string& path, const TriangleMesh& mesh) {
 }
 
 TriangleMesh read_mesh_ply(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::runtime_error(path + ": cannot open the mesh file");
-  auto fail = [&](const std::string& what) -> void { throw std::runtime_error(path + ": " + what); };
-  std::string line;
-  std::getline(in, line);
-  if (line != "ply") fail("not a PLY file");
-  std::size_t nv = 0, nf = 0;
-  std::vector<std::string> vertex_props;
-  std::string current, face_prop;
-  while (std::getline(in, line)) {
-    if (line == "end_header") break;
-    std::istringstream words(line);
-    std::string key;
-    words >> key;
-    if (key == "format") {
-      std::string fmt;
-      words >> fmt;
-      if (fmt != "binary_little_endian") fail("expected format binary_little_endian, got " + fmt);
-    } else if (key == "element") {
-      std::size_t count = 0;
-      words >> current >> count;
-      if (current == "vertex") nv = count;
-      else if (current == "face") nf = count;
-      else fail("unexpected element \"" + current + "\"");
-    } else if (key == "property") {
-      std::string type, name;
-      words >> type;
-      if (current == "vertex") {
-        words >> name;
-        if (type != "float") fail("vertex property " + name + ": expected float, got " + type);
-        vertex_props.push_back(name);
-      } else {
-        face_prop = line;
-      }
-    }
-  }
-  if (line != "end_header") fail("no end_header");
-  if (vertex_props != std::vector<std::string>{"x", "y", "z"}) fail("expected vertex properties x y z");
-  if (nf && face_prop != "property list uchar int vertex_indices")
-    fail("expected \"property list uchar int vertex_indices\", got \"" + face_prop + "\"");
+  const PlyMesh ply = read_ply_mesh(path);  // checks counts against the file and indices against the vertices
+  if (ply.vertices.size() > std::size_t(std::numeric_limits<std::int32_t>::max()))
+    throw std::runtime_error(path + ": more than 2^31-1 vertices");
   TriangleMesh mesh;
-  mesh.vertices.resize(nv);
-  in.read(reinterpret_cast<char*>(mesh.vertices.data()), std::streamsize(nv * 12));
-  mesh.faces.resize(nf);
-  for (std::size_t f = 0; f < nf && in; ++f) {
-    unsigned char count = 0;
-    in.read(reinterpret_cast<char*>(&count), 1);
-    if (count != 3) fail("face " + std::to_string(f) + " has " + std::to_string(count) + " corners, expected 3");
-    in.read(reinterpret_cast<char*>(mesh.faces[f].data()), 12);
-  }
-  if (!in) fail("truncated file");
-  for (const auto& face : mesh.faces)
-    for (std::int32_t i : face)
-      if (i < 0 || std::size_t(i) >= nv) fail("face index out of range");
+  mesh.vertices.reserve(ply.vertices.size());
+  for (const auto& v : ply.vertices) mesh.vertices.push_back({float(v[0]), float(v[1]), float(v[2])});
+  mesh.faces.reserve(ply.triangles.size());
+  for (const auto& t : ply.triangles) mesh.faces.push_back({std::int32_t(t[0]), std::int32_t(t[1]), std::int32_t(t[2])});
   return mesh;
 }
 

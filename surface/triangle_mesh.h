@@ -1,6 +1,6 @@
 #pragma once
 // Triangle meshes of the fluid surface and their PLY files, the format the
-// render stage reads (through assimp):
+// render stage reads (with sim/mesh/ply_reader.h, not assimp):
 //   binary_little_endian 1.0; element vertex: float x, y, z (metres, Y up);
 //   element face: property list uchar int vertex_indices (triangles,
 //   counter-clockwise seen from outside).
@@ -20,9 +20,9 @@ struct TriangleMesh {
 /// Writes `mesh` as a binary little-endian PLY, atomically. Throws std::runtime_error.
 void write_mesh_ply(const std::string& path, const TriangleMesh& mesh);
 
-/// Reads a PLY written by write_mesh_ply (binary little-endian, vertex x y z
-/// float first, triangle faces as uchar-count int lists). Throws
-/// std::runtime_error naming the file.
+/// Reads a PLY written by write_mesh_ply, or any other ascii or binary PLY
+/// mesh (sim/mesh/ply_reader.h; polygons fan-triangulated). Throws
+/// std::runtime_error naming the file for a corrupt or truncated one.
 TriangleMesh read_mesh_ply(const std::string& path);
 
 /// Signed enclosed volume, m^3 (sum of origin tetrahedra; positive for a

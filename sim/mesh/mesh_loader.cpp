@@ -6,6 +6,7 @@
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
 
+#include <cctype>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -14,6 +15,7 @@
 #include <stdexcept>
 
 #include "sim/json_reader.h"
+#include "sim/mesh/ply_reader.h"
 
 namespace vslsph {
 namespace fs = std::filesystem;
@@ -28,84 +30,39 @@ void check_readable(const std::string& path, const std::string& scene_file, cons
     throw InputError(scene_file, field, "mesh file \"" + path + "\" is empty");
 }
 
-std::size_t ply_type_size(const std::string& t) {
-  if (t == "char" || t == "uchar" || t == "int8" || t == "uint8") return 1;
-  if (t == "short" || t == "ushort" || t == "int16" || t == "uint16") return 2;
-  if (t == "int" || t == "uint" || t == "float" || t == "int32" || t == "uint32" || t == "float32") return 4;
-  if (t == "double" || t == "float64") return 8;
-  return 0;
+std::string read_file(const std::string& path, const std::string& scene_file, const std::string& field) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream bytes;
+  if (!in || !(bytes << in.rdbuf())) throw InputError(scene_file, field, "cannot read mesh file \"" + path + "\"");
+  return bytes.str();
 }
 
-// assimp 5.2's PLY reader crashes on truncated binary files and never returns
-// on a truncated ASCII one: check that the header ends and that the file holds
-// at least the bytes the header announces (lists count 3 entries; an ASCII
-// value takes at least a digit and a separator).
-void check_binary_ply_size(const std::string& path, const std::string& scene_file, const std::string& field) {
+bool is_ply(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
-  std::string line;
-  if (!std::getline(in, line) || line.rfind("ply", 0) != 0) return;
-  bool binary = false, ended = false;
-  std::uint64_t need = 0, count = 0;
-  std::vector<std::pair<std::uint64_t, std::vector<bool>>> elements;  // (rows, each property a list?)
-  while (std::getline(in, line)) {
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    std::istringstream words(line);
-    std::string key;
-    words >> key;
-    if (key == "format") {
-      std::string kind;
-      words >> kind;
-      binary = kind.rfind("binary", 0) == 0;
-    } else if (key == "element") {
-      std::string name;
-      words >> name >> count;
-      if (!words || count > (std::uint64_t(1) << 40))  // keeps the byte counts below from overflowing
-        throw InputError(scene_file, field, "mesh file \"" + path + "\" is corrupt: its PLY header line \"" + line +
-                                                "\" announces no valid element count");
-      elements.push_back({count, {}});
-    } else if (key == "property") {
-      std::string type;
-      words >> type;
-      if (type == "list") {
-        std::string count_type, item_type;
-        words >> count_type >> item_type;
-        need += count * (ply_type_size(count_type) + 3 * ply_type_size(item_type));
-        if (!elements.empty()) elements.back().second.push_back(true);
-      } else {
-        need += count * ply_type_size(type);
-        if (!elements.empty()) elements.back().second.push_back(false);
-      }
-    } else if (key == "end_header") {
-      ended = true;
-      break;
-    }
+  char magic[4] = {};
+  in.read(magic, 4);
+  std::string ext = fs::path(path).extension().string();
+  for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
+  return ext == ".ply" || looks_like_ply(std::string_view(magic, std::size_t(in.gcount())));
+}
+
+// Welds `ply`'s vertices by exact position (as assimp's JoinIdenticalVertices
+// does for the other formats) and drops the triangles that welding collapses.
+TriMesh welded(const PlyMesh& ply) {
+  TriMesh mesh;
+  std::map<std::array<Real, 3>, Index> index_of;
+  std::vector<Index> remap(ply.vertices.size());
+  for (std::size_t v = 0; v < ply.vertices.size(); ++v) {
+    const std::array<Real, 3> key{Real(ply.vertices[v][0]), Real(ply.vertices[v][1]), Real(ply.vertices[v][2])};
+    auto [it, added] = index_of.emplace(key, Index(mesh.vertices.size()));
+    if (added) mesh.vertices.emplace_back(key[0], key[1], key[2]);
+    remap[v] = it->second;
   }
-  if (!ended)
-    throw InputError(scene_file, field, "mesh file \"" + path + "\" is truncated or corrupt: its PLY header has no end_header");
-  if (!binary) {
-    // ASCII: walk the values (a list's first value counts the rest).
-    std::string token;
-    for (const auto& [rows, lists] : elements)
-      for (std::uint64_t r = 0; r < rows; ++r)
-        for (bool list : lists) {
-          std::uint64_t values = 1;
-          if (!(in >> token)) throw InputError(scene_file, field, "mesh file \"" + path + "\" is truncated: its PLY data ends before the header's counts");
-          if (list) {
-            values = std::strtoull(token.c_str(), nullptr, 10);
-            if (values > 1024) throw InputError(scene_file, field, "mesh file \"" + path + "\" is corrupt: a PLY list of " + token + " values");
-          }
-          for (std::uint64_t k = 0; k < (list ? values : 0); ++k)
-            if (!(in >> token)) throw InputError(scene_file, field, "mesh file \"" + path + "\" is truncated: its PLY data ends before the header's counts");
-        }
-    return;
+  for (const auto& t : ply.triangles) {
+    const std::array<Index, 3> w{remap[t[0]], remap[t[1]], remap[t[2]]};
+    if (w[0] != w[1] && w[1] != w[2] && w[0] != w[2]) mesh.triangles.push_back(w);
   }
-  const std::uint64_t header = std::uint64_t(in.tellg());
-  std::error_code ec;
-  const std::uint64_t size = fs::file_size(path, ec);
-  if (!ec && size < header + need)
-    throw InputError(scene_file, field,
-                     "mesh file \"" + path + "\" is truncated or corrupt: its PLY header announces at least " +
-                         std::to_string(need) + " bytes of data, the file holds " + std::to_string(size - header));
+  return mesh;
 }
 
 }  // namespace
@@ -130,7 +87,19 @@ std::string file_digest(const std::string& path, const std::string& scene_file, 
 
 TriMesh load_mesh(const std::string& path, const std::string& scene_file, const std::string& field) {
   check_readable(path, scene_file, field);
-  check_binary_ply_size(path, scene_file, field);
+  if (is_ply(path)) {
+    // Our own reader: assimp 5.2 crashes, hangs or aborts on corrupt PLY files (ply_reader.h).
+    TriMesh mesh;
+    try {
+      mesh = welded(parse_ply_mesh(read_file(path, scene_file, field)));
+    } catch (const InputError&) {
+      throw;
+    } catch (const std::runtime_error& e) {
+      throw InputError(scene_file, field, "cannot read mesh file \"" + path + "\" (PLY): " + e.what());
+    }
+    if (mesh.triangles.empty()) throw InputError(scene_file, field, "mesh file \"" + path + "\" holds no triangles");
+    return mesh;
+  }
   Assimp::Importer importer;
   // Drop everything but positions so that JoinIdenticalVertices welds by position
   // (STL and OBJ store one vertex per face corner, with per-corner normals).

@@ -46,16 +46,14 @@ TEST(MeshCorpus, MalformedMeshesAreRefusedClearly) {
     const auto& [ext, bytes] = originals[o];
     cases.clear();
     for (int k = 0; k < 40; ++k) cases.emplace_back("truncated " + std::to_string(k), bytes.substr(0, bytes.size() * k / 40));
-    // KNOWN GAP: flipped bytes in a binary PLY's data crash assimp 5.2 (an
-    // out-of-range face index inside its post-processing, before our checks
-    // see the mesh); guarding it needs our own binary PLY walk. Not yet done.
-    const bool binary_ply = ext == "ply" && bytes.find("format binary") != std::string::npos;
-    for (int k = 0; k < 40 && !binary_ply; ++k) {
+    // Flipped bytes in a binary PLY's data crashed assimp 5.2 (an out-of-range
+    // face index in its post-processing); PLY is now read by ply_reader.cpp.
+    for (int k = 0; k < 40; ++k) {
       std::string c = bytes;
       for (int f = 0; f < 1 + k % 4; ++f) c[rng() % c.size()] ^= char(1 << (rng() % 8));
       cases.emplace_back("bit flips " + std::to_string(k), c);
     }
-    for (int k = 0; k < 20 && !binary_ply; ++k) {
+    for (int k = 0; k < 20; ++k) {
       std::string c = bytes;
       for (std::size_t i = rng() % c.size(), n = 0; n < 64 && i < c.size(); ++i, ++n) c[i] = char(rng());
       cases.emplace_back("garbage run " + std::to_string(k), c);
@@ -83,6 +81,18 @@ TEST(MeshCorpus, MalformedMeshesAreRefusedClearly) {
       cases.emplace_back("obj inf vertex", "v 1e400 0 0\nv 0 0 0\nv 1 0 0\nf 1 2 3\n");
       cases.emplace_back("obj faces only", "f 1 2 3\nf 4 5 6\n");
       cases.emplace_back("obj huge index", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 4000000000\n");
+    }
+    if (ext == "ply" && bytes.find("format binary") != std::string::npos) {
+      // Every byte of the first faces flipped in turn: counts and indices.
+      const std::size_t data = bytes.find("end_header\n") + 11;
+      for (std::size_t i = bytes.size() - 13 * 40; i < bytes.size() - 13 * 20; ++i) {
+        std::string c = bytes;
+        c[i] = char(~c[i]);
+        cases.emplace_back("face byte " + std::to_string(i - data) + " inverted", c);
+      }
+      std::string big = bytes;
+      big.replace(big.find("binary_little_endian"), 20, "binary_big_endian");
+      cases.emplace_back("little-endian data read as big-endian", big);
     }
     cases.emplace_back("non-UTF-8 junk", std::string("\xff\xfe\x00\x01junk", 8));
     for (const auto& [label, c] : cases) {
