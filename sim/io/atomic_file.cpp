@@ -6,6 +6,7 @@
 #include <cerrno>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <mutex>
@@ -52,7 +53,11 @@ void remove_stale_temporaries(const std::filesystem::path& dir, const std::strin
 std::string temporary_path(const std::string& path) {
   const std::filesystem::path p(path);
   const std::filesystem::path dir = p.has_parent_path() ? p.parent_path() : std::filesystem::path(".");
-  if (p.has_parent_path()) std::filesystem::create_directories(dir);
+  if (p.has_parent_path()) {
+    std::error_code ec;
+    std::filesystem::create_directories(dir, ec);
+    if (ec) throw std::runtime_error(dir.string() + ": cannot create the output folder: " + ec.message());
+  }
   static const std::string marker = ".tmp-" + host_name() + "-";
   remove_stale_temporaries(dir, marker);
   return path + marker + std::to_string(::getpid());
@@ -70,8 +75,15 @@ void commit_temporary(const std::string& temporary, const std::string& path) {
 void write_file_atomically(const std::string& path, const std::function<void(std::ostream&)>& write) {
   const std::string tmp = temporary_path(path);
   {
+    errno = 0;
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw std::runtime_error(path + ": cannot create the file (" + tmp + ")");
+    if (!out) {
+      const int error = errno;  // std::ofstream leaves open(2)'s errno
+      const std::filesystem::path p(path);
+      throw std::runtime_error(path + ": cannot create a file in the folder " +
+                               (p.has_parent_path() ? p.parent_path().string() : std::string(".")) + " (" + tmp +
+                               "): " + (error ? std::strerror(error) : "cannot open"));
+    }
     try {
       write(out);
     } catch (...) {

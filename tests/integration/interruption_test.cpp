@@ -5,6 +5,8 @@
 // (a full disk) is a clear error that leaves the frames before it intact.
 #include "tests/integration/interruption_util.h"
 
+#include <grp.h>
+
 namespace vslsph {
 namespace {
 using namespace vslsph::test;
@@ -90,6 +92,62 @@ TEST(Interruption, OutputFolderThatIsAFileIsAClearError) {
   EXPECT_NE(code, 0);
   EXPECT_NE(log.find("error: "), std::string::npos) << log;
   EXPECT_EQ(slurp(root / "out"), "not a folder");
+  fs::remove_all(root);
+}
+
+// A read-only output folder: frames 1-2 written, then the folder made read-only (mode 0555) and the run
+// resumed by a user who may not write there. Root ignores modes, so as root the child drops to
+// nobody (uid/gid 65534) before exec; if it cannot, the test is skipped and says why.
+TEST(Interruption, ReadOnlyOutputFolderIsAClearErrorAndKeepsEarlierFrames) {
+  const fs::path root = fresh_dir("readonly");
+  const fs::path out = root / "out";
+  std::vector<std::string> args = simulate_2d(out);
+  args[5] = "1-2";
+  ASSERT_EQ(run(args, root / "first.log"), 0) << slurp(root / "first.log");
+  const std::string frame2 = slurp(out / "particles" / "particles_0002.vdb");
+  const std::string state2 = slurp(out / "checkpoint" / "state_0002.bin");
+  const std::string stats = slurp(out / "stats.csv");
+  for (const auto& e : fs::recursive_directory_iterator(out))
+    if (e.is_directory()) fs::permissions(e.path(), fs::perms(0555));
+  fs::permissions(out, fs::perms(0555));
+  for (fs::path p = root; p != p.root_path(); p = p.parent_path())  // nobody must reach and read the scene's output
+    if (p.string().rfind(fs::temp_directory_path().string(), 0) == 0 && p != fs::temp_directory_path())
+      fs::permissions(p, fs::perms::others_read | fs::perms::others_exec, fs::perm_options::add);
+  args[5] = "1-4";
+  const fs::path log = root / "readonly.log";
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    if (!std::freopen(log.c_str(), "w", stderr) || !std::freopen("/dev/null", "w", stdout)) ::_exit(126);
+    if (::geteuid() == 0 && (::setgroups(0, nullptr) != 0 || ::setresgid(65534, 65534, 65534) != 0 ||
+                             ::setresuid(65534, 65534, 65534) != 0))
+      ::_exit(125);
+    std::vector<char*> argv{const_cast<char*>(VSLSPH_BINARY)};
+    for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    ::execv(VSLSPH_BINARY, argv.data());
+    ::_exit(127);
+  }
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  const int code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  const std::string text = slurp(log);
+  fs::permissions(out, fs::perms(0755));
+  for (const auto& e : fs::recursive_directory_iterator(out))
+    if (e.is_directory()) fs::permissions(e.path(), fs::perms(0755));
+  if (code == 125) GTEST_SKIP() << "running as root and cannot drop to uid 65534 to make the folder read-only";
+  if (code == 127) GTEST_SKIP() << "uid 65534 cannot execute " << VSLSPH_BINARY << " (its folders are not "
+                                << "world-readable)";
+  EXPECT_EQ(code, 1) << text;
+  // The message names the folder it cannot write to and why.
+  EXPECT_NE(text.find("error: "), std::string::npos) << text;
+  EXPECT_NE(text.find((out / "particles").string()), std::string::npos) << text;
+  EXPECT_NE(text.find("Permission denied"), std::string::npos) << text;
+  EXPECT_EQ(slurp(out / "particles" / "particles_0002.vdb"), frame2);
+  EXPECT_EQ(slurp(out / "checkpoint" / "state_0002.bin"), state2);
+  EXPECT_EQ(slurp(out / "stats.csv"), stats);
+  EXPECT_FALSE(fs::exists(out / "particles" / "particles_0003.vdb"));
+  EXPECT_FALSE(fs::exists(out / "checkpoint" / "state_0003.bin"));
+  EXPECT_TRUE(temporaries(out).empty()) << temporaries(out).front();
   fs::remove_all(root);
 }
 
