@@ -25,7 +25,7 @@ vslsph_add_test_suite(surface_tests surface unit vslsph_surface vslsph_sim)
 vslsph_add_test_suite(render_tests render unit vslsph_render vslsph_sim)
 vslsph_add_test_suite(effect_tests effects unit vslsph_sim)
 # Reliability (issue 16): hostile inputs, kills, signals, write failures; the long part is slow.
-vslsph_add_test_suite(reliability_tests reliability unit vslsph_sim vslsph_surface)
+vslsph_add_test_suite(reliability_tests reliability unit vslsph_sim vslsph_surface vslsph_render)
 vslsph_add_test_suite(reliability_slow_tests reliability/slow slow vslsph_sim vslsph_surface)
 
 # DCC round trips (tests/dcc/): our VDB caches read by readers that are not our code. They run

@@ -1,8 +1,10 @@
 // Malformed scenes (issue 16): mutations of every real scene in scenes/ and
-// scenes/tests/ (wrong types, missing keys, NaN/Inf/huge numbers, negative
-// sizes, empty arrays, deep nesting, non-UTF-8, absurd particle counts), each
-// answered by parse_scene + summarize_scene (what `vslsph check` runs) with an
-// InputError naming the file and a field, or accepted, and never a crash.
+// scenes/tests/, every section including render, preview and output (wrong
+// types, missing keys, NaN/Inf/huge numbers, negative sizes, empty arrays,
+// deep nesting, non-UTF-8, absurd particle counts), each answered by
+// parse_scene + summarize_scene (what `vslsph check` runs) and the stages'
+// section parsers with an InputError naming the file and a field, or
+// accepted, and never a crash.
 #include <gtest/gtest.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
@@ -18,6 +20,9 @@
 #include "sim/json_reader.h"
 #include "sim/scene.h"
 #include "sim/simulation.h"
+#include "render/output_settings.h"
+#include "render/preview/preview_settings.h"
+#include "render/render_settings.h"
 #include "surface/surface_params.h"
 
 namespace vslsph {
@@ -48,11 +53,29 @@ std::vector<fs::path> real_scenes() {
   return out;
 }
 
-// Sections that the render and preview stages parse themselves (not ours to fuzz here).
-bool stage_section(const std::string& pointer) {
-  for (const char* s : {"/render", "/preview", "/output"})
-    if (pointer.rfind(s, 0) == 0) return true;
-  return false;
+// The real scenes' render, preview and output sections are short; these are
+// the tiny 3D and 2D dam breaks with every key of those sections given
+// (docs/scene-format.md), so that each key's parser is mutated too.
+std::vector<std::pair<fs::path, std::string>> full_stage_scenes() {
+  const fs::path dir = fs::path(VSLSPH_SOURCE_DIR) / "scenes/tests";
+  std::ifstream in3(dir / "dam_break_3d_tiny.json"), in2(dir / "dam_break_2d_tiny.json");
+  json d3 = json::parse(in3), d2 = json::parse(in2);
+  d3["render"] = json::parse(R"({"width": 320, "height": 180, "spp": 4, "seed": 3, "max_depth": 6, "exposure": 1.2,
+    "tone_map": "reinhard", "camera": {"position": [0.6, 1.2, 2.5], "look_at": [0.6, 0.2, 0.2], "up": [0, 1, 0], "fov": 45},
+    "sun": {"direction": [-0.4, 1, 0.6], "irradiance": [3.2, 3.0, 2.7], "angular_radius": 1.5},
+    "sky": {"zenith": [0.1, 0.17, 0.34], "horizon": [0.32, 0.36, 0.42], "ground": [0.12, 0.11, 0.1]},
+    "water": {"ior": 1.33, "absorption": [1.6, 0.45, 0.25]},
+    "walls": {"style": "glass", "color": [0.55, 0.56, 0.58], "thickness": 0.02, "glass_tint": [0.92, 0.96, 0.94]},
+    "ground": {"enabled": true, "height": -0.05, "color": [0.3, 0.29, 0.27], "color2": [0.6, 0.6, 0.6], "checker_size": 0.1}})");
+  const json preview = json::parse(R"({"width": 320, "height": 180, "supersample": 2, "color": "speed",
+    "color_map": "magma", "range": [0, 2], "background": [0.97, 0.97, 0.97], "legend": true, "radius_scale": 1.5,
+    "walls": false})");
+  d3["preview"] = preview;
+  d3["preview"]["camera"] = d3["render"]["camera"];
+  d3["output"] = json::parse(R"({"images": "both", "video": true, "fps": 30, "crf": 20})");
+  d2["preview"] = preview;
+  d2["output"] = json::parse(R"({"images": "preview", "video": false, "fps": 25, "crf": 18})");
+  return {{dir / "dam_break_3d_tiny.json", d3.dump(2)}, {dir / "dam_break_2d_tiny.json", d2.dump(2)}};
 }
 
 void collect(const json& v, const json::json_pointer& at, std::vector<json::json_pointer>* out) {
@@ -81,7 +104,6 @@ std::vector<Mutation> mutations_of(const std::string& text) {
   auto add = [&](const std::string& label, std::string t, bool refuse) { out.push_back({label, std::move(t), refuse}); };
   for (const auto& at : nodes) {
     const std::string p = at.to_string();
-    if (stage_section(p)) continue;
     const json& v = doc[at];
     // Type changes: no field of the simulation sections takes every type.
     if (!v.is_string()) add(p + " -> string", with_raw(doc, at, "\"wrong\""), true);
@@ -135,7 +157,7 @@ std::vector<Mutation> mutations_of(const std::string& text) {
   // Negative sizes: every box and the domain turned inside out.
   for (const auto& at : nodes) {
     const json& v = doc[at];
-    if (stage_section(at.to_string()) || !v.is_object() || !v.contains("min") || !v.contains("max")) continue;
+    if (!v.is_object() || !v.contains("min") || !v.contains("max")) continue;
     json flipped = doc;
     std::swap(flipped[at]["min"], flipped[at]["max"]);
     add(at.to_string() + " min and max swapped", flipped.dump(2), true);
@@ -170,6 +192,10 @@ Outcome answer(const std::string& text, const std::string& file) {
     const Scene scene = parse_scene(text, file);
     summarize_scene(scene);
     parse_surface_params(scene);
+    // The image stages' sections, parsed as `vslsph render`, `preview` and `run` do.
+    render::parse_output_settings(scene);
+    render::parse_preview_settings(scene);
+    if (scene.dimension == 3) render::parse_render_settings(scene);
   } catch (const InputError& e) {
     o.refused = true;
     o.message = e.what();
@@ -188,9 +214,15 @@ TEST(SceneCorpus, MutationsOfTheRealScenesAreRefusedClearly) {
   // instead of swapping the shared machine.
   rlimit limit{rlim_t(6) << 30, rlim_t(6) << 30};
   ASSERT_EQ(setrlimit(RLIMIT_AS, &limit), 0);
-  std::size_t tried = 0, refused = 0, must = 0;
-  for (const fs::path& path : real_scenes()) {
-    const std::string text = slurp(path);
+  std::size_t tried = 0, refused = 0, must = 0, stage_tried = 0, stage_refused = 0;
+  std::vector<std::pair<fs::path, std::string>> bases;
+  for (const fs::path& path : real_scenes()) bases.emplace_back(path, slurp(path));
+  for (const auto& full : full_stage_scenes()) {
+    const Outcome o = answer(full.second, full.first.string());
+    ASSERT_FALSE(o.refused) << "the full-sections variant of " << full.first << " must load: " << o.message;
+    bases.push_back(full);
+  }
+  for (const auto& [path, text] : bases) {
     if (answer(text, path.string()).refused) continue;  // the scene itself does not load (missing asset)
     const auto t0 = std::chrono::steady_clock::now();
     for (const Mutation& m : mutations_of(text)) {
@@ -198,14 +230,19 @@ TEST(SceneCorpus, MutationsOfTheRealScenesAreRefusedClearly) {
       const Outcome o = answer(m.text, path.string());
       refused += o.refused;
       must += m.must_refuse;
+      if (m.label.rfind("/render", 0) == 0 || m.label.rfind("/preview", 0) == 0 || m.label.rfind("/output", 0) == 0) {
+        ++stage_tried;
+        stage_refused += o.refused;
+      }
       EXPECT_TRUE(o.problem.empty()) << path.filename() << ": " << m.label << ": " << o.problem;
       if (m.must_refuse) EXPECT_TRUE(o.refused) << path.filename() << ": " << m.label << " was accepted";
     }
     std::printf("%s: %.1f s\n", path.filename().c_str(),
                 std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
   }
-  std::printf("malformed scenes tried: %zu, refused with an InputError: %zu (%zu must be refused)\n", tried, refused,
-              must);
+  std::printf("malformed scenes tried: %zu, refused with an InputError: %zu (%zu must be refused); "
+              "in the render, preview and output sections: %zu, %zu refused\n",
+              tried, refused, must, stage_tried, stage_refused);
   EXPECT_GE(refused, 500u);
 }
 
