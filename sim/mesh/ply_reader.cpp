@@ -245,6 +245,7 @@ PlyMesh parse_ply_mesh(std::string_view bytes) {
 
   PlyMesh mesh;
   mesh.vertices.reserve(std::size_t(vertex->rows));
+  mesh.triangles.reserve(std::size_t(face->rows));  // both bounded by the file's size (checked above)
   for (const Element& e : elements) {
     if (e.properties.empty()) continue;  // rows of nothing take no bytes
     const bool is_vertex = &e == vertex, is_face = &e == face;
@@ -291,13 +292,13 @@ PlyMesh parse_ply_mesh(std::string_view bytes) {
 }
 
 PlyMesh read_ply_mesh(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
+  std::ifstream in(path, std::ios::binary | std::ios::ate);
   if (!in) fail(path + ": cannot open the file");
-  std::ostringstream buffer;
-  buffer << in.rdbuf();
-  if (in.bad()) fail(path + ": cannot read the file");
+  std::string bytes(std::size_t(in.tellg()), '\0');  // the file's own size
+  in.seekg(0);
+  if (!in.read(bytes.data(), std::streamsize(bytes.size()))) fail(path + ": cannot read the file");
   try {
-    return parse_ply_mesh(buffer.str());
+    return parse_ply_mesh(bytes);
   } catch (const std::runtime_error& e) {
     fail(path + ": " + e.what());
   }
