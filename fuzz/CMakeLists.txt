@@ -1,0 +1,35 @@
+# libFuzzer targets (issue 16), built with -DVSLSPH_FUZZ=ON and clang, best with
+# -DVSLSPH_SANITIZE=address,undefined. `ctest -L slow -R fuzz_` runs each for
+# VSLSPH_FUZZ_SECONDS (60 s) from the seeds; docs/reliability.md has the findings.
+set(VSLSPH_FUZZ_SECONDS 60 CACHE STRING "Seconds each fuzz_* test runs its target")
+set(fuzz_dir ${CMAKE_CURRENT_BINARY_DIR}/data)
+
+add_executable(make_seeds make_seeds.cpp)
+target_link_libraries(make_seeds PRIVATE vslsph_sim)
+target_compile_definitions(make_seeds PRIVATE VSLSPH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+foreach(target scene mesh checkpoint particle_vdb)
+  add_executable(${target}_fuzzer ${target}_fuzzer.cpp)
+  target_link_libraries(${target}_fuzzer PRIVATE vslsph_sim vslsph_surface)
+  target_link_options(${target}_fuzzer PRIVATE -fsanitize=fuzzer)
+endforeach()
+
+if(VSLSPH_BUILD_TESTS)
+  add_test(NAME fuzz_seeds COMMAND make_seeds ${fuzz_dir})
+  set_tests_properties(fuzz_seeds PROPERTIES LABELS slow FIXTURES_SETUP fuzz_seeds)
+  foreach(target scene mesh checkpoint particle_vdb)
+    set(dict)
+    if(target STREQUAL scene)
+      set(seeds ${PROJECT_SOURCE_DIR}/scenes)
+      set(dict -dict=${CMAKE_CURRENT_SOURCE_DIR}/scene.dict)
+    else()
+      set(seeds ${fuzz_dir}/${target})
+    endif()
+    # -timeout: one input taking over 10 s is a finding (a hang); -rss_limit_mb: so is 2 GiB.
+    add_test(NAME fuzz_${target}
+             COMMAND ${target}_fuzzer -max_total_time=${VSLSPH_FUZZ_SECONDS} -timeout=10 -rss_limit_mb=2048
+                     -print_final_stats=1 ${dict} ${fuzz_dir}/corpus/${target} ${seeds})
+    set_tests_properties(fuzz_${target} PROPERTIES LABELS slow FIXTURES_REQUIRED fuzz_seeds
+                         TIMEOUT 600 ENVIRONMENT OMP_NUM_THREADS=1)
+  endforeach()
+endif()
