@@ -10,9 +10,10 @@ target_compile_definitions(make_seeds PRIVATE VSLSPH_SOURCE_DIR="${PROJECT_SOURC
 
 foreach(target scene mesh checkpoint particle_vdb)
   add_executable(${target}_fuzzer ${target}_fuzzer.cpp)
-  target_link_libraries(${target}_fuzzer PRIVATE vslsph_sim vslsph_surface)
+  target_link_libraries(${target}_fuzzer PRIVATE vslsph_sim)
   target_link_options(${target}_fuzzer PRIVATE -fsanitize=fuzzer)
 endforeach()
+target_link_libraries(scene_fuzzer PRIVATE vslsph_surface)  # the surface section's parser
 
 if(VSLSPH_BUILD_TESTS)
   add_test(NAME fuzz_seeds COMMAND make_seeds ${fuzz_dir})

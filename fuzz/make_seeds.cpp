@@ -47,6 +47,7 @@ int main(int argc, char** argv) {
     vslsph::export_mesh(tank, tmp.string(), format);
     put(dir / ("mesh/tank_" + format), std::string(1, tag) + slurp(tmp));
     fs::remove(tmp);
+    fs::remove(dir / "tank.mtl");  // the obj exporter's material file
   }
   put(dir / "mesh/box.off", std::string(1, '\3') +
                                 "OFF\n8 6 0\n0 0 0\n2 0 0\n0 1 0\n2 1 0\n0 0 0.5\n2 0 0.5\n0 1 0.5\n2 1 0.5\n"

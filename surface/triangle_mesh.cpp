@@ -48,7 +48,7 @@ void write_mesh_ply(const std::string& path, const TriangleMesh& mesh) {
 }
 
 TriangleMesh read_mesh_ply(const std::string& path) {
-  const PlyMesh ply = read_ply_mesh(path);  // checks counts against the file and indices against the vertices
+  const FileMesh ply = read_ply_mesh(path);  // checks counts against the file and indices against the vertices
   if (ply.vertices.size() > std::size_t(std::numeric_limits<std::int32_t>::max()))
     throw std::runtime_error(path + ": more than 2^31-1 vertices");
   TriangleMesh mesh;

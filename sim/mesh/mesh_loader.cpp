@@ -15,6 +15,7 @@
 #include <stdexcept>
 
 #include "sim/json_reader.h"
+#include "sim/mesh/off_reader.h"
 #include "sim/mesh/ply_reader.h"
 
 namespace vslsph {
@@ -37,18 +38,23 @@ std::string read_file(const std::string& path, const std::string& scene_file, co
   return bytes.str();
 }
 
-bool is_ply(const std::string& path) {
+// "ply" or "off" when our own reader takes the file (by extension or by its
+// first line), else "" (assimp).
+std::string own_format(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
-  char magic[4] = {};
-  in.read(magic, 4);
+  char magic[8] = {};
+  in.read(magic, 8);
+  const std::string_view head(magic, std::size_t(in.gcount()));
   std::string ext = fs::path(path).extension().string();
   for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
-  return ext == ".ply" || looks_like_ply(std::string_view(magic, std::size_t(in.gcount())));
+  if (ext == ".ply" || looks_like_ply(head)) return "ply";
+  if (ext == ".off" || looks_like_off(head)) return "off";
+  return "";
 }
 
 // Welds `ply`'s vertices by exact position (as assimp's JoinIdenticalVertices
 // does for the other formats) and drops the triangles that welding collapses.
-TriMesh welded(const PlyMesh& ply) {
+TriMesh welded(const FileMesh& ply) {
   TriMesh mesh;
   std::map<std::array<Real, 3>, Index> index_of;
   std::vector<Index> remap(ply.vertices.size());
@@ -87,15 +93,14 @@ std::string file_digest(const std::string& path, const std::string& scene_file, 
 
 TriMesh load_mesh(const std::string& path, const std::string& scene_file, const std::string& field) {
   check_readable(path, scene_file, field);
-  if (is_ply(path)) {
-    // Our own reader: assimp 5.2 crashes, hangs or aborts on corrupt PLY files (ply_reader.h).
+  if (const std::string format = own_format(path); !format.empty()) {
+    // Our own readers: assimp 5.2 crashes, hangs or aborts on corrupt PLY and OFF files (ply_reader.h, off_reader.h).
     TriMesh mesh;
+    const std::string bytes = read_file(path, scene_file, field);
     try {
-      mesh = welded(parse_ply_mesh(read_file(path, scene_file, field)));
-    } catch (const InputError&) {
-      throw;
+      mesh = welded(format == "ply" ? parse_ply_mesh(bytes) : parse_off_mesh(bytes));
     } catch (const std::runtime_error& e) {
-      throw InputError(scene_file, field, "cannot read mesh file \"" + path + "\" (PLY): " + e.what());
+      throw InputError(scene_file, field, "cannot read mesh file \"" + path + "\" (" + format + "): " + e.what());
     }
     if (mesh.triangles.empty()) throw InputError(scene_file, field, "mesh file \"" + path + "\" holds no triangles");
     return mesh;

@@ -2,9 +2,9 @@
 // Reading triangle meshes from the files DCC tools export, through assimp
 // (OBJ, PLY, STL, OFF, glTF/GLB, FBX, Collada, 3DS and whatever else assimp
 // 5.2 reads). The only header of the project that stands between assimp and
-// the rest: assimp is included by mesh_loader.cpp alone. PLY files (by
-// extension or by their "ply" magic line) never reach assimp: our own reader
-// (ply_reader.h) checks them, since assimp crashed on corrupt ones.
+// the rest: assimp is included by mesh_loader.cpp alone. PLY and OFF files
+// (by extension or by their first line) never reach assimp: our own readers
+// (ply_reader.h, off_reader.h) check them, since assimp crashed on corrupt ones.
 //
 // Units and axes: coordinates are taken as they are in the file (the scene's
 // scale/rotation/translation then apply), read as metres with Y up. Node

@@ -137,7 +137,7 @@ bool looks_like_ply(std::string_view bytes) {
   return bytes.size() >= 4 && bytes.substr(0, 3) == "ply" && (bytes[3] == '\n' || bytes[3] == '\r');
 }
 
-PlyMesh parse_ply_mesh(std::string_view bytes) {
+FileMesh parse_ply_mesh(std::string_view bytes) {
   if (!looks_like_ply(bytes)) fail("not a PLY file (its first line is not \"ply\")");
   // Header: lines up to "end_header".
   std::size_t at = 0;
@@ -243,7 +243,7 @@ PlyMesh parse_ply_mesh(std::string_view bytes) {
            std::to_string(data.left()) + " bytes are left");
   }
 
-  PlyMesh mesh;
+  FileMesh mesh;
   mesh.vertices.reserve(std::size_t(vertex->rows));
   mesh.triangles.reserve(std::size_t(face->rows));  // both bounded by the file's size (checked above)
   for (const Element& e : elements) {
@@ -291,7 +291,7 @@ PlyMesh parse_ply_mesh(std::string_view bytes) {
   return mesh;
 }
 
-PlyMesh read_ply_mesh(const std::string& path) {
+FileMesh read_ply_mesh(const std::string& path) {
   std::ifstream in(path, std::ios::binary | std::ios::ate);
   if (!in) fail(path + ": cannot open the file");
   std::string bytes(std::size_t(in.tellg()), '\0');  // the file's own size

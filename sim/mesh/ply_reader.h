@@ -22,7 +22,9 @@
 
 namespace vslsph {
 
-struct PlyMesh {
+/// The triangles of a mesh file as stored, before welding (also what
+/// off_reader.h gives).
+struct FileMesh {
   std::vector<std::array<double, 3>> vertices;          ///< x y z as stored in the file (the caller's units)
   std::vector<std::array<std::uint32_t, 3>> triangles;  ///< faces fan-triangulated (corner 0, k, k + 1);
                                                         ///< faces of fewer than 3 corners dropped
@@ -31,10 +33,10 @@ struct PlyMesh {
 /// Parses a whole PLY file held in `bytes`. Throws std::runtime_error whose
 /// message says what is wrong and where (element, row, property), without
 /// a file name. Vertices must be finite, indices below the vertex count.
-PlyMesh parse_ply_mesh(std::string_view bytes);
+FileMesh parse_ply_mesh(std::string_view bytes);
 
 /// Reads `path` and parses it. Throws std::runtime_error "PATH: what".
-PlyMesh read_ply_mesh(const std::string& path);
+FileMesh read_ply_mesh(const std::string& path);
 
 /// True if `bytes` starts like a PLY file (the magic line "ply").
 bool looks_like_ply(std::string_view bytes);

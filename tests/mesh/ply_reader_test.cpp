@@ -56,7 +56,7 @@ std::string ascii_box() {
   return s;
 }
 
-void expect_box(const PlyMesh& m, const char* label) {
+void expect_box(const FileMesh& m, const char* label) {
   ASSERT_EQ(m.vertices.size(), 8u) << label;
   ASSERT_EQ(m.triangles.size(), 12u) << label;
   for (int v = 0; v < 8; ++v)

@@ -39,6 +39,13 @@ TEST(MeshCorpus, MalformedMeshesAreRefusedClearly) {
     export_mesh(tank, p.string(), format);
     originals.emplace_back(ext, slurp(p));
   }
+  {  // OFF (no assimp exporter): written here
+    std::ostringstream off;
+    off << "OFF\n" << tank.vertex_count() << " " << tank.triangle_count() << " 0\n";
+    for (const Vec3& v : tank.vertices) off << v[0] << " " << v[1] << " " << v[2] << "\n";
+    for (const auto& t : tank.triangles) off << "3 " << t[0] << " " << t[1] << " " << t[2] << "\n";
+    originals.emplace_back("off", off.str());
+  }
   std::vector<std::pair<std::string, std::string>> cases;  // (label, bytes) per original
   std::mt19937_64 rng(16);
   std::size_t tried = 0, refused = 0;
@@ -93,6 +100,14 @@ TEST(MeshCorpus, MalformedMeshesAreRefusedClearly) {
       std::string big = bytes;
       big.replace(big.find("binary_little_endian"), 20, "binary_big_endian");
       cases.emplace_back("little-endian data read as big-endian", big);
+    }
+    if (ext == "off") {  // found by fuzz/mesh_fuzzer.cpp: assimp 5.2 segfaulted on it
+      cases.emplace_back("fuzz: assimp's OFF segfault",
+                         slurp(std::string(VSLSPH_SOURCE_DIR) + "/tests/reliability/data/assimp_off_segfault.off"));
+      std::string c = bytes;
+      const auto counts = c.find('\n') + 1;
+      c.replace(counts, c.find(' ', counts) - counts, "4294967295");
+      cases.emplace_back("off vertex count 2^32-1", c);
     }
     cases.emplace_back("non-UTF-8 junk", std::string("\xff\xfe\x00\x01junk", 8));
     for (const auto& [label, c] : cases) {
