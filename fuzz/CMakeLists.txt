@@ -31,6 +31,7 @@ if(VSLSPH_BUILD_TESTS)
              COMMAND ${target}_fuzzer -max_total_time=${VSLSPH_FUZZ_SECONDS} -timeout=10 -rss_limit_mb=2048
                      -print_final_stats=1 ${dict} ${fuzz_dir}/corpus/${target} ${seeds})
     set_tests_properties(fuzz_${target} PROPERTIES LABELS slow FIXTURES_REQUIRED fuzz_seeds
-                         TIMEOUT 600 ENVIRONMENT OMP_NUM_THREADS=1)
+                         TIMEOUT 600 ENVIRONMENT
+                         "OMP_NUM_THREADS=1;LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")
   endforeach()
 endif()

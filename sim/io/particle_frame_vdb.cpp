@@ -15,6 +15,7 @@
 #include "sim/io/atomic_file.h"
 #include "sim/io/vdb_archive.h"
 #include "sim/io/particle_frame.h"
+#include "sim/io/vdb_header_check.h"
 
 namespace vslsph {
 namespace {
@@ -93,6 +94,7 @@ void write_particle_frame_vdb(const std::string& path, const ParticleFrame& fram
 ParticleFrame read_particle_frame_vdb(const std::string& path) {
   init_openvdb();
   if (!std::filesystem::exists(path)) throw std::runtime_error(path + ": no such particle file");
+  check_vdb_header(path);  // OpenVDB allocates from these lengths unchecked
   ParticleFrame frame;
   vp::PointDataGrid::Ptr grid;
   try {

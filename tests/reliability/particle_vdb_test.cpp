@@ -1,0 +1,39 @@
+// Corrupt particle frames (issue 16): lengths that OpenVDB would allocate from
+// are checked first (sim/io/vdb_header_check.h).
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <stdexcept>
+#include <string>
+
+#include "sim/io/particle_frame.h"
+
+namespace vslsph {
+namespace {
+
+// Found by fuzz/particle_vdb_fuzzer.cpp: 2.9 KB whose file-level metadata
+// count is corrupt; OpenVDB 10 alone took 2.2 GB and 15 s on it.
+TEST(ParticleVdb, CorruptMetadataCountIsRefusedBeforeOpenVdbReadsIt) {
+  const std::string path = std::string(VSLSPH_SOURCE_DIR) + "/tests/reliability/data/openvdb_metadata_2gb.vdb";
+  const auto t0 = std::chrono::steady_clock::now();
+  try {
+    read_particle_frame_vdb(path);
+    ADD_FAILURE() << "a corrupt file was accepted";
+  } catch (const std::runtime_error& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find(path + ": corrupt VDB file: the file's metadata: 1946157056 entries"), std::string::npos)
+        << what;
+  }
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 2.0);
+}
+
+TEST(ParticleVdb, WrittenFrameStillReadsBack) {
+  ParticleFrame f;
+  for (int i = 0; i < 10; ++i) f.position.push_back({0.01f * float(i), 0.5f, 0.25f});
+  const std::string path = testing::TempDir() + "/vslsph_vdb_check.vdb";
+  write_particle_frame_vdb(path, f);
+  EXPECT_EQ(read_particle_frame_vdb(path).size(), 10u);
+}
+
+}  // namespace
+}  // namespace vslsph
