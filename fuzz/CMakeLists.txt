@@ -26,12 +26,13 @@ if(VSLSPH_BUILD_TESTS)
     else()
       set(seeds ${fuzz_dir}/${target})
     endif()
-    # -timeout: one input taking over 10 s is a finding (a hang); -rss_limit_mb: so is 2 GiB.
+    # -timeout: one input taking over 10 s is a finding (a hang); -rss_limit_mb: so is 2 GiB. An impossible
+    # allocation throws std::bad_alloc as it does without ASan (allocator_may_return_null), for the reader to answer.
     add_test(NAME fuzz_${target}
              COMMAND ${target}_fuzzer -max_total_time=${VSLSPH_FUZZ_SECONDS} -timeout=10 -rss_limit_mb=2048
                      -print_final_stats=1 ${dict} ${fuzz_dir}/corpus/${target} ${seeds})
     set_tests_properties(fuzz_${target} PROPERTIES LABELS slow FIXTURES_REQUIRED fuzz_seeds
                          TIMEOUT 600 ENVIRONMENT
-                         "OMP_NUM_THREADS=1;LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")
+                         "OMP_NUM_THREADS=1;LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp;ASAN_OPTIONS=allocator_may_return_null=1")
   endforeach()
 endif()

@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 #include <mutex>
+#include <new>
 #include <stdexcept>
 
 #include "sim/io/atomic_file.h"
@@ -113,6 +114,8 @@ ParticleFrame read_particle_frame_vdb(const std::string& path) {
     grid = openvdb::gridPtrCast<vp::PointDataGrid>(base);
   } catch (const openvdb::Exception& e) {
     throw std::runtime_error(path + ": cannot read the VDB file: " + e.what());
+  } catch (const std::bad_alloc&) {  // a corrupt compressed-block size (vdb_header_check does not walk the tree)
+    throw std::runtime_error(path + ": corrupt VDB file: it asks for more memory than the machine has");
   }
   if (auto t = grid->getMetadata<openvdb::DoubleMetadata>("time")) frame.time_s = t->value();
   if (auto d = grid->getMetadata<openvdb::Int32Metadata>("dimension")) frame.dimension = d->value();

@@ -27,6 +27,18 @@ TEST(ParticleVdb, CorruptMetadataCountIsRefusedBeforeOpenVdbReadsIt) {
   EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 2.0);
 }
 
+// Also found by the fuzzer: a compressed block whose size field asks OpenVDB
+// for 12.9 PB; std::bad_alloc escaped without the file's name.
+TEST(ParticleVdb, CorruptBlockSizeIsAnErrorNamingTheFile) {
+  const std::string path = std::string(VSLSPH_SOURCE_DIR) + "/tests/reliability/data/openvdb_blosc_size.vdb";
+  try {
+    read_particle_frame_vdb(path);
+    ADD_FAILURE() << "a corrupt file was accepted";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find(path + ": corrupt VDB file"), std::string::npos) << e.what();
+  }
+}
+
 TEST(ParticleVdb, WrittenFrameStillReadsBack) {
   ParticleFrame f;
   for (int i = 0; i < 10; ++i) f.position.push_back({0.01f * float(i), 0.5f, 0.25f});
