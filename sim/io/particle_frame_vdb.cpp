@@ -10,11 +10,13 @@
 #include <filesystem>
 #include <fstream>
 #include <mutex>
+#include <new>
 #include <stdexcept>
 
 #include "sim/io/atomic_file.h"
 #include "sim/io/vdb_archive.h"
 #include "sim/io/particle_frame.h"
+#include "sim/io/vdb_header_check.h"
 
 namespace vslsph {
 namespace {
@@ -93,6 +95,7 @@ void write_particle_frame_vdb(const std::string& path, const ParticleFrame& fram
 ParticleFrame read_particle_frame_vdb(const std::string& path) {
   init_openvdb();
   if (!std::filesystem::exists(path)) throw std::runtime_error(path + ": no such particle file");
+  check_vdb_header(path);  // OpenVDB allocates from these lengths unchecked
   ParticleFrame frame;
   vp::PointDataGrid::Ptr grid;
   try {
@@ -111,6 +114,8 @@ ParticleFrame read_particle_frame_vdb(const std::string& path) {
     grid = openvdb::gridPtrCast<vp::PointDataGrid>(base);
   } catch (const openvdb::Exception& e) {
     throw std::runtime_error(path + ": cannot read the VDB file: " + e.what());
+  } catch (const std::bad_alloc&) {  // a corrupt compressed-block size (vdb_header_check does not walk the tree)
+    throw std::runtime_error(path + ": corrupt VDB file: it asks for more memory than the machine has");
   }
   if (auto t = grid->getMetadata<openvdb::DoubleMetadata>("time")) frame.time_s = t->value();
   if (auto d = grid->getMetadata<openvdb::Int32Metadata>("dimension")) frame.dimension = d->value();
