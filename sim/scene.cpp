@@ -15,8 +15,9 @@ namespace vslsph {
 namespace {
 // Part of every scene's hash: change it whenever a default that changes simulated results changes (a solver's
 // force form, a kernel, a speed of sound), so that checkpoints and finished study runs of the old defaults
-// are refused instead of resumed under the new ones. 2026-12-16: grad-h force for VSLSPH.
-constexpr const char* kDefaultsEpoch = "defaults:2026-12-16";
+// are refused instead of resumed under the new ones. 2026-12-16: grad-h force for VSLSPH. 2026-12-21: the
+// look-ahead CFL step with a first-step bound and a growth limit.
+constexpr const char* kDefaultsEpoch = "defaults:2026-12-21";
 
 std::string fnv1a_hex(const std::string& text) {
   std::uint64_t h = 1469598103934665603ull;
