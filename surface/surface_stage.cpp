@@ -61,7 +61,12 @@ SurfaceSummary run_surface_stage(const Scene& scene, const SurfaceOptions& opt, 
                                "D particle frame; the surface stage needs 3D frames");
     const SurfaceVolume surface = build_surface(particles, params.level_set);
     // The VDB last: it marks the frame complete for the next run and for render.
-    if (spray) write_spray_ply(spray_ply, surface.spray());
+    if (spray) {
+      write_spray_ply(spray_ply, surface.spray());
+    } else {
+      std::error_code ignored;  // a spray file of an earlier run with spray points would be drawn by render
+      fs::remove(spray_ply, ignored);
+    }
     std::size_t triangles = 0;
     if (mesh) {
       const TriangleMesh m = surface.mesh(params.mesh_adaptivity);

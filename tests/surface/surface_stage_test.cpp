@@ -12,6 +12,7 @@
 #include "sim/scene.h"
 #include "surface/file_info.h"
 #include "surface/level_set.h"
+#include "surface/spray_points.h"
 #include "surface/surface_stage.h"
 #include "surface/triangle_mesh.h"
 #include "surface_test_util.h"
@@ -101,6 +102,29 @@ TEST_F(SurfaceStage, WritesLevelSetAndMeshPerFrameAndSkipsFinishedFrames) {
   std::this_thread::sleep_for(std::chrono::milliseconds(20));
   EXPECT_EQ(run_surface_stage(scene, opt, nullptr).frames_written, 1);
   EXPECT_NE(fs::last_write_time(vdb), stamp);
+}
+
+// A lone particle above the block is spray: the stage writes it to spray/spray_NNNN.ply (the default
+// "points"), and with "spray": "balls" it removes that file again, so render cannot draw stale spray.
+TEST_F(SurfaceStage, WritesSprayPointsAndRemovesThemWhenSprayIsBalls) {
+  ParticleFrame f = test::lattice_block({4, 4, 4}, 0.02f);
+  test::add_particle(&f, {0.1f, 0.6f, 0.1f}, 0.02f, 0.08f, 0.08f, {0.f, 3.f, 0.f});
+  f.time_s = 1 / 25.0;
+  write_particle_frame_vdb(frame_path(dir_ + "/particles", "particles", 1, "vdb"), f);
+  SurfaceOptions opt;
+  opt.out_dir = dir_;
+  opt.first_frame = opt.last_frame = 1;
+  opt.frames_given = true;
+  EXPECT_EQ(run_surface_stage(tiny_scene(3), opt, nullptr).frames_written, 1);
+  const std::string spray = frame_path(dir_ + "/spray", "spray", 1, "ply");
+  ASSERT_TRUE(fs::exists(spray));
+  const SprayPoints points = read_spray_ply(spray);
+  ASSERT_EQ(points.size(), 1u);
+  EXPECT_FLOAT_EQ(points.position[0][1], 0.6f);
+  EXPECT_FLOAT_EQ(points.velocity[0][1], 3.f);
+  opt.force = true;
+  EXPECT_EQ(run_surface_stage(tiny_scene(3, R"({"spray": "balls"})"), opt, nullptr).frames_written, 1);
+  EXPECT_FALSE(fs::exists(spray)) << "a stale spray file would still be rendered";
 }
 
 TEST_F(SurfaceStage, VoxelOptionOverridesTheSceneAndReportsTooSmallParticles) {
