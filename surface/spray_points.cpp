@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "sim/io/atomic_file.h"
+#include "sim/io/byte_order.h"
 
 namespace vslsph {
 namespace {
@@ -15,17 +16,10 @@ namespace {
 constexpr const char* kProperties[] = {"x", "y", "z", "pscale", "vx", "vy", "vz"};
 constexpr std::size_t kFloatsPerPoint = 7;
 
-bool little_endian_host() {
-  const std::uint16_t one = 1;
-  unsigned char first;
-  std::memcpy(&first, &one, 1);
-  return first == 1;
-}
-
 }  // namespace
 
 void write_spray_ply(const std::string& path, const SprayPoints& spray) {
-  if (!little_endian_host()) throw std::runtime_error(path + ": PLY writer supports little-endian hosts only");
+  if (!host_little_endian()) throw std::runtime_error(path + ": PLY writer supports little-endian hosts only");
   const std::size_t n = spray.size();
   if (spray.radius.size() != n || spray.velocity.size() != n)
     throw std::runtime_error(path + ": spray points with mismatched attribute sizes (internal error)");

@@ -7,25 +7,15 @@
 #include <stdexcept>
 
 #include "sim/io/atomic_file.h"
+#include "sim/io/byte_order.h"
 #include "sim/mesh/ply_reader.h"
 
 namespace vslsph {
 
 static_assert(sizeof(float) == 4 && sizeof(std::int32_t) == 4, "PLY float/int are 4 bytes");
 
-namespace {
-
-bool little_endian_host() {
-  const std::uint16_t one = 1;
-  unsigned char first;
-  std::memcpy(&first, &one, 1);
-  return first == 1;
-}
-
-}  // namespace
-
 void write_mesh_ply(const std::string& path, const TriangleMesh& mesh) {
-  if (!little_endian_host()) throw std::runtime_error(path + ": PLY writer supports little-endian hosts only");
+  if (!host_little_endian()) throw std::runtime_error(path + ": PLY writer supports little-endian hosts only");
   const std::int32_t nv = std::int32_t(mesh.vertices.size());
   for (const auto& f : mesh.faces)
     for (std::int32_t i : f)

@@ -7,6 +7,8 @@
 #include <limits>
 #include <sstream>
 
+#include "sim/io/byte_order.h"
+
 namespace vslsph {
 namespace {
 
@@ -123,13 +125,6 @@ class Cursor {
   std::size_t at_ = 0;
   bool ascii_, swap_;
 };
-
-bool host_little_endian() {
-  const std::uint16_t one = 1;
-  unsigned char c;
-  std::memcpy(&c, &one, 1);
-  return c == 1;
-}
 
 }  // namespace
 
