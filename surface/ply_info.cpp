@@ -8,6 +8,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "sim/io/byte_order.h"
 #include "surface/file_info.h"
 
 namespace vslsph {
@@ -42,13 +43,6 @@ double decode(const unsigned char* bytes, const std::string& t, bool swap) {
 struct Property {
   std::string name, type, count_type;  // count_type non-empty: a list
 };
-
-bool host_little_endian() {
-  const std::uint16_t one = 1;
-  unsigned char c;
-  std::memcpy(&c, &one, 1);
-  return c == 1;
-}
 
 }  // namespace
 
