@@ -122,14 +122,8 @@ void check_weiler_net_force() {
   ViscosityWeiler2018<D> v(0.05, 0, 1e-12, 1000);
   v.add_acceleration(w);
   EXPECT_LE(v.last_residual(), 1e-12) << v.last_iterations() << " iterations";
-  Vec<D> sum = Vec<D>::Zero();
-  double scale = 0;
-  for (std::size_t i = 0; i < w.fluid.size(); ++i) {
-    sum += w.fluid.mass[i] * w.fluid.a[i];
-    scale += (w.fluid.mass[i] * w.fluid.a[i]).norm();
-  }
-  ASSERT_GT(scale, 0);
-  EXPECT_LT(sum.norm(), 1e-9 * scale) << D << "D: net force " << sum.transpose() << " of total |f| " << scale;
+  // An iterative solve: exactly opposite pair terms up to the CG residual, not to round-off.
+  test::expect_zero_net_force(w, 1e-9);
 }
 TEST(Viscosity, Weiler2018AddsNoNetForce2D) { check_weiler_net_force<2>(); }
 TEST(Viscosity, Weiler2018AddsNoNetForce3D) { check_weiler_net_force<3>(); }

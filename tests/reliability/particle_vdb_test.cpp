@@ -14,7 +14,7 @@ namespace {
 // Found by fuzz/particle_vdb_fuzzer.cpp: 2.9 KB whose file-level metadata
 // count is corrupt; OpenVDB 10 alone took 2.2 GB and 15 s on it.
 TEST(ParticleVdb, CorruptMetadataCountIsRefusedBeforeOpenVdbReadsIt) {
-  const std::string path = std::string(VSLSPH_SOURCE_DIR) + "/tests/reliability/data/openvdb_metadata_2gb.vdb";
+  const std::string path = std::string(VSLSPH_SOURCE_DIR) + "/tests/reliability/data/fuzz_crash_openvdb_metadata_2gb";
   const auto t0 = std::chrono::steady_clock::now();
   try {
     read_particle_frame_vdb(path);
@@ -30,7 +30,7 @@ TEST(ParticleVdb, CorruptMetadataCountIsRefusedBeforeOpenVdbReadsIt) {
 // Also found by the fuzzer: a compressed block whose size field asks OpenVDB
 // for 12.9 PB; std::bad_alloc escaped without the file's name.
 TEST(ParticleVdb, CorruptBlockSizeIsAnErrorNamingTheFile) {
-  const std::string path = std::string(VSLSPH_SOURCE_DIR) + "/tests/reliability/data/openvdb_blosc_size.vdb";
+  const std::string path = std::string(VSLSPH_SOURCE_DIR) + "/tests/reliability/data/fuzz_crash_openvdb_blosc_size";
   try {
     read_particle_frame_vdb(path);
     ADD_FAILURE() << "a corrupt file was accepted";

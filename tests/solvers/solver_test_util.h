@@ -29,9 +29,10 @@ inline Scene scene_file(const std::string& relative) {
 }
 
 /// Expects the mass-weighted accelerations in world.fluid.a to sum to zero
-/// (equal and opposite pair forces) to 1e-13 of their total magnitude.
+/// (equal and opposite pair forces) to `tolerance` (default 1e-13) of their
+/// total magnitude.
 template <int D>
-void expect_zero_net_force(const World<D>& w) {
+void expect_zero_net_force(const World<D>& w, double tolerance = 1e-13) {
   Vec<D> sum = Vec<D>::Zero();
   double scale = 0;
   for (std::size_t i = 0; i < w.fluid.size(); ++i) {
@@ -39,7 +40,7 @@ void expect_zero_net_force(const World<D>& w) {
     scale += (w.fluid.mass[i] * w.fluid.a[i]).norm();
   }
   ASSERT_GT(scale, 0);
-  EXPECT_LT(sum.norm(), 1e-13 * scale) << D << "D: net force " << sum.transpose() << " of total |f| " << scale;
+  EXPECT_LT(sum.norm(), tolerance * scale) << D << "D: net force " << sum.transpose() << " of total |f| " << scale;
 }
 
 /// Random particles (fixed seed) in a cube of edge `edge` m, spacing-matched
