@@ -105,8 +105,10 @@ struct RenderSettings {
   Material water;  ///< the fluid surface: dielectric
   /// The spray points of the surface stage (surface/spray_points.h): diffuse
   /// white, each drawn as a sphere of its radius times `spray_radius_scale`.
+  /// Half the particle's radius by default: a particle-sized ball reads as
+  /// hail; spray is finer than the particles that carry it.
   Material spray;
-  float spray_radius_scale = 1;
+  float spray_radius_scale = 0.5f;
   GroundDesc ground;
   WallsDesc walls;
   std::vector<ObstacleLook> obstacles;  ///< one per scene obstacle
