@@ -1,68 +1,32 @@
 // Wall pressure of a resting column read by probes (sim/probes/probes.h), the
 // issue-17 acceptance test: after settling, the floor sensor reads rho0 g H
 // and the wall sensors rho0 g (H - y), each within 2 %, averaged over the last
-// 0.2 s of steps. H = N dx^2 / width, the height the fluid's volume fills (the
-// floor carries the column's weight whatever its compression).
-// The measured errors of both wall treatments are in docs/solvers.md; the 2 %
-// target is not met yet (DISABLED_ test below).
+// 0.2 s of steps (the column: tests/sim/hydrostatic_column.h).
+// With the summation density the 2 % target is not met (DISABLED_ test below);
+// with Adami's walls on the continuity density and Fourtakas' diffusion it is,
+// after a longer settling (tests/slow/hydrostatic_probes_slow_test.cpp). The
+// measured errors and their cause are in docs/solvers.md.
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-#include "sim/probes/probes.h"
-#include "sim/simulation.h"
-#include "sim/sph_ops.h"
+#include "tests/sim/hydrostatic_column.h"
 
 namespace vslsph {
 namespace {
 
-struct ColumnReading {
-  double floor_error = 0;     // (p - rho0 g H) / (rho0 g H)
-  double worst_wall_error = 0;  // largest |p - rho0 g (H - y)| / (rho0 g (H - y)) of the wall sensors
-  double worst_wall_y = 0;
-  double speed = 0;  // max speed at the end, m/s
-};
+using ColumnReading = hydrostatic_column::Reading;
+// Settled 2 s, averaged over 0.2 s.
+ColumnReading read_column(const std::string& solver) { return hydrostatic_column::read(solver); }
 
-ColumnReading read_column(const std::string& solver_json) {
-  const std::string text = R"({"dimension": 2, "particle_radius": 0.01, "gravity": [0, -9.81],
-      "domain": {"min": [0, 0], "max": [0.4, 0.5]},
-      "fluid": [{"box": {"min": [0, 0], "max": [0.4, 0.3]}}],
-      "time": {"end": 2.2, "fps": 10, "dt_max": 0.002}, "solver": )" + solver_json + R"(,
-      "effects": {"viscosity": {"nu": 1e-3}}})";
-  const Scene scene = parse_scene(text, "column.json");
-  Simulation<2> sim(scene);
-  World<2>& w = sim.world();
-  const double width = 0.4, rg = 1000 * 9.81;
-  const double H = double(w.fluid.size()) * scene.spacing() * scene.spacing() / width;
-  FrameAccumulator acc;
-  sim.advance_to(2.0, &acc);
-  std::vector<PressureProbeDesc> probes;
-  const std::vector<std::vector<Real>> at = {{0.2, 0.0}, {0.0, 0.05}, {0.0, 0.1}, {0.0, 0.15}, {0.0, 0.2}, {0.4, 0.1}};
-  for (const auto& x : at) probes.push_back({"p", x, 0, 0});
-  std::vector<double> sum(probes.size(), 0);
-  long samples = 0;
-  sim.set_step_observer([&](const World<2>& world, Real) {
-    for (std::size_t k = 0; k < probes.size(); ++k) sum[k] += sample_pressure(world, probes[k]).pressure_pa;
-    ++samples;
-  });
-  sim.advance_to(2.2, &acc);
-  ColumnReading r;
-  r.floor_error = (sum[0] / samples - rg * H) / (rg * H);
-  for (std::size_t k = 1; k < probes.size(); ++k) {
-    const double expected = rg * (H - at[k][1]);
-    const double err = std::abs(sum[k] / samples - expected) / expected;
-    if (err > r.worst_wall_error) {
-      r.worst_wall_error = err;
-      r.worst_wall_y = at[k][1];
-    }
-  }
-  r.speed = max_speed(w);
-  return r;
-}
-
-// Issue 17's target, 2 % at the floor and along the wall: not met yet by either
-// wall treatment (measured in docs/solvers.md: Adami about +4 % at the floor and
-// +5-7 % low on the wall, Akinci about +78 %). Run with --gtest_also_run_disabled_tests.
+// Issue 17's target, 2 % at the floor and along the wall, with the summation
+// density: not met by either wall treatment (docs/solvers.md: Adami +2-4 % at
+// the floor and +5-7 % on the wall sensors nearest the floor, Akinci about
+// +78 %). Adami's part is not the cause: the summation density leaves a static
+// pressure pattern alternating by +-3-5 % of rho0 g H from one particle row to
+// the next (the symmetric pressure gradient does not see it, nothing damps it),
+// the same after 2 s and 7 s of settling and over 0.2 s or 2 s of averaging.
+// Run with --gtest_also_run_disabled_tests.
 TEST(HydrostaticProbes, DISABLED_AdamiWallsWithinTwoPercent) {
   for (const char* solver : {R"({"method": "wcsph", "boundary_pressure": "adami"})",
                              R"({"method": "vslsph", "pressure_force": "symmetric", "boundary_pressure": "adami"})"}) {
