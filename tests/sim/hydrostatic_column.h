@@ -23,6 +23,10 @@ struct Reading {
   double worst_wall_error = 0;  // largest |p - rho0 g (H - y)| / (rho0 g (H - y)) of the wall sensors
   double worst_wall_y = 0;      // m
   double speed = 0;             // max speed at the end, m/s
+  // Row-to-row pattern: the time-mean particle pressure of each particle row
+  // (rows 2r apart, strip 0.1 m < x < 0.3 m), and the mean over the interior
+  // rows of |p_k - (p_k-1 + p_k+1) / 2|, over rho0 g H.
+  double row_alternation = 0;
 };
 
 inline Reading read(const std::string& solver_json, double settle_s = 2.0, double average_s = 0.2) {
@@ -44,10 +48,20 @@ inline Reading read(const std::string& solver_json, double settle_s = 2.0, doubl
   const std::vector<std::vector<Real>> at = {{0.2, 0.0}, {0.0, 0.05}, {0.0, 0.1}, {0.0, 0.15}, {0.0, 0.2}, {0.4, 0.1}};
   for (const auto& x : at) probes.push_back({"p", x, 0, 0});
   std::vector<double> sum(probes.size(), 0);
+  const double dx = scene.spacing();
+  const int rows = int(std::lround(0.3 / dx));
+  std::vector<double> row_p(std::size_t(rows), 0), row_n(std::size_t(rows), 0);
   long samples = 0;
   sim.set_step_observer([&](const World<2>& world, Real) {
     for (std::size_t k = 0; k < probes.size(); ++k) sum[k] += sample_pressure(world, probes[k]).pressure_pa;
     ++samples;
+    const FluidParticles<2>& f = world.fluid;
+    for (std::size_t i = 0; i < f.size(); ++i) {
+      const int k = int(std::floor(f.x[i][1] / dx));
+      if (f.x[i][0] < 0.1 || f.x[i][0] > 0.3 || k < 0 || k >= rows) continue;
+      row_p[std::size_t(k)] += f.p[i];
+      row_n[std::size_t(k)] += 1;
+    }
   });
   sim.advance_to(settle_s + average_s, &acc);
   Reading r;
@@ -61,6 +75,14 @@ inline Reading read(const std::string& solver_json, double settle_s = 2.0, doubl
     }
   }
   r.speed = max_speed(w);
+  int interior = 0;
+  for (int k = 1; k + 1 < rows - 1; ++k) {  // the top row, short of neighbours, left out
+    if (!(row_n[k - 1] > 0 && row_n[k] > 0 && row_n[k + 1] > 0)) continue;
+    const double pk = row_p[k] / row_n[k], below = row_p[k - 1] / row_n[k - 1], above = row_p[k + 1] / row_n[k + 1];
+    r.row_alternation += std::abs(pk - (below + above) / 2) / (rg * H);
+    ++interior;
+  }
+  if (interior > 0) r.row_alternation /= interior;
   return r;
 }
 

@@ -32,5 +32,21 @@ TEST(HydrostaticProbesSlow, AdamiWallsWithFourtakasDiffusionWithinTwoPercent) {
   }
 }
 
+// The cause of the summation density's 5-7 % (docs/solvers.md): a static
+// pattern of particle pressure alternating from row to row, which Fourtakas'
+// diffusion smooths away. Same column, 2 s / 0.2 s, WCSPH with Adami's walls.
+TEST(HydrostaticProbesSlow, FourtakasDiffusionRemovesTheRowPattern) {
+  const hydrostatic_column::Reading summation =
+      hydrostatic_column::read(R"({"method": "wcsph", "boundary_pressure": "adami"})");
+  const hydrostatic_column::Reading diffused = hydrostatic_column::read(
+      R"({"method": "wcsph", "boundary_pressure": "adami", "density": "continuity",
+          "density_diffusion": {"model": "fourtakas", "delta": 0.1}})");
+  std::printf("row-to-row pressure pattern, mean |p_k - (p_k-1 + p_k+1)/2| / (rho0 g H): summation %.2f %%, "
+              "continuity + fourtakas %.2f %%\n",
+              100 * summation.row_alternation, 100 * diffused.row_alternation);
+  EXPECT_GT(summation.row_alternation, 0.01) << "the summation density's row pattern is gone: update docs/solvers.md";
+  EXPECT_LT(3 * diffused.row_alternation, summation.row_alternation);
+}
+
 }  // namespace
 }  // namespace vslsph
