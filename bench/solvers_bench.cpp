@@ -10,8 +10,11 @@
 // Each method is one benchmark run of one iteration (the simulation is the
 // measurement; repeating it would only multiply minutes). Setup (seeding,
 // boundary volumes) is excluded from the timing. Counters: dt_ms, ms_per_step,
-// ns_ms_per_step, iterations, density_err_mean_pct, density_err_max_pct, steps,
-// particles.
+// ns_ms_per_step (and its parts ns_grid_ms, ns_find_ms, ns_filter_ms per step),
+// rebuilds (grid searches), fluid_pairs_k and boundary_pairs_k (thousands of list
+// entries per step), cand_over_exact (candidate over exact entries on the steps
+// served by candidate lists), iterations, density_err_mean_pct,
+// density_err_max_pct, steps, particles.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -43,6 +46,10 @@ void run_method(benchmark::State& state, const Scene& scene, const std::string& 
     long steps = 0, iterations = 0;
     double err_sum = 0, err_max = 0;
     const double ns_before = sim.world().neighbor_search_s;
+    const double grid_before = sim.world().neighbor_grid_s, find_before = sim.world().neighbor_find_s,
+                 filter_before = sim.world().neighbor_filter_s;
+    const auto rebuilds_before = sim.world().neighbor_rebuilds;
+    double fluid_pairs = 0, boundary_pairs = 0, candidate_pairs = 0, exact_on_candidate_steps = 0;
     const auto start = std::chrono::steady_clock::now();
     double measure_s = 0;  // time spent on the error figures below, not the solver's
     while (sim.world().time_s < end_s - 1e-12) {
@@ -52,6 +59,13 @@ void run_method(benchmark::State& state, const Scene& scene, const std::string& 
       // Densities the step computed (before its position update).
       const auto m0 = std::chrono::steady_clock::now();
       const auto& f = sim.world().fluid;
+      const auto& wr = sim.world();
+      fluid_pairs += double(wr.fluid_neighbors.total());
+      boundary_pairs += double(wr.boundary_neighbors.total());
+      if (wr.candidates.skin > 0) {
+        candidate_pairs += double(wr.candidates.fluid.total() + wr.candidates.boundary.total());
+        exact_on_candidate_steps += double(wr.fluid_neighbors.total() + wr.boundary_neighbors.total());
+      }
       const double err = mean_compression_error(f.rho, sim.world().rest_density);
       err_sum += err;
       double e_max = 0;
@@ -66,6 +80,17 @@ void run_method(benchmark::State& state, const Scene& scene, const std::string& 
     state.counters["particles"] = double(sim.world().fluid.size());
     state.counters["dt_ms"] = 1e3 * sim.world().time_s / double(steps);
     state.counters["ns_ms_per_step"] = 1e3 * ns / double(steps);
+    // The parts of ns_ms_per_step, the lists' sizes and how often they were rebuilt.
+    const World<D>& w = sim.world();
+    state.counters["ns_grid_ms"] = 1e3 * (w.neighbor_grid_s - grid_before) / double(steps);
+    state.counters["ns_find_ms"] = 1e3 * (w.neighbor_find_s - find_before) / double(steps);
+    state.counters["ns_filter_ms"] = 1e3 * (w.neighbor_filter_s - filter_before) / double(steps);
+    state.counters["rebuilds"] = double(w.neighbor_rebuilds - rebuilds_before);
+    state.counters["fluid_pairs_k"] = 1e-3 * fluid_pairs / double(steps);
+    state.counters["boundary_pairs_k"] = 1e-3 * boundary_pairs / double(steps);
+    // Candidate entries (fluid + boundary) over exact ones, on the steps that had candidates.
+    state.counters["cand_over_exact"] =
+        exact_on_candidate_steps > 0 ? candidate_pairs / exact_on_candidate_steps : 0.0;
     state.counters["iterations"] = double(iterations) / double(steps);
     state.counters["density_err_mean_pct"] = 100 * err_sum / double(steps);
     state.counters["density_err_max_pct"] = 100 * err_max;

@@ -14,6 +14,7 @@ void CellGrid<D>::build(const VecArray<D>& x, const std::vector<Real>& h, Real m
   sorted_.resize(n);
   xs_.resize(n);
   hs_.resize(n);
+  for (auto& p : ps_) p.resize(n);
   cell_of_.resize(n);
   max_h_ = 0;
   if (n == 0) {
@@ -71,10 +72,20 @@ void CellGrid<D>::build(const VecArray<D>& x, const std::vector<Real>& h, Real m
   for (std::size_t k = 0; k < n; ++k) {
     xs_[k] = x[sorted_[k]];
     hs_[k] = h[sorted_[k]];
+    for (int d = 0; d < D; ++d) ps_[d][k] = x[sorted_[k]][d];
   }
   // near_max_h_: the largest h per cell, then dilated by a separable max
   // filter over +-R cells per axis, R covering max h plus a margin of up to
   // 0.25 max h (the skin of update_neighbors is 0.15 max h).
+  // With one h for every point the table would hold max h wherever a point can
+  // reach: skip it (a negative near_margin_ sends every query to max_h_). The
+  // lists are the same, since only the per-point test decides membership.
+  Real min_h = max_h;
+  for (std::size_t i = 0; i < n; ++i) min_h = std::min(min_h, h[i]);
+  if (min_h == max_h) {
+    near_margin_ = -1;
+    return;
+  }
   near_margin_ = Real(0.25) * max_h;
   const long R = long(std::floor((max_h + near_margin_) / cell_size_)) + 1;
   near_max_h_.resize(cells);
@@ -108,84 +119,49 @@ namespace {
 // Builds CSR lists in one parallel pass: each thread appends the neighbours of
 // a contiguous range of particles to its own buffer (append(i, buffer)), then
 // the buffers are copied into place. Deterministic for a fixed thread count.
-template <typename Append>
-void build_lists(std::size_t n, std::vector<std::vector<Index>>* buffers, NeighborLists* out, Append&& append) {
-  out->offset.assign(n + 1, 0);
-  const int max_threads = omp_get_max_threads();
-  if (int(buffers->size()) < max_threads) buffers->resize(std::size_t(max_threads));
-  int used_threads = 1;
-#pragma omp parallel
-  {
-    const int t = omp_get_thread_num();
-    const int nt = omp_get_num_threads();
-#pragma omp single
-    used_threads = nt;
-    const std::size_t begin = n * std::size_t(t) / std::size_t(nt);
-    const std::size_t end = n * std::size_t(t + 1) / std::size_t(nt);
-    std::vector<Index>& buf = (*buffers)[std::size_t(t)];
-    buf.clear();
-    for (std::size_t i = begin; i < end; ++i) {
-      const std::size_t before = buf.size();
-      append(i, buf);
-      out->offset[i + 1] = Index(buf.size() - before);
-    }
-  }
-  for (std::size_t i = 0; i < n; ++i) out->offset[i + 1] += out->offset[i];
-  out->index.resize(out->offset[n]);
-  // One copy per buffer of the first pass, whatever number of threads this
-  // region is granted (a runtime may grant fewer than it was asked for).
-  const std::ptrdiff_t parts = used_threads;
-#pragma omp parallel for schedule(static)
-  for (std::ptrdiff_t t = 0; t < parts; ++t) {
-    const std::size_t begin = n * std::size_t(t) / std::size_t(parts);
-    const std::vector<Index>& buf = (*buffers)[std::size_t(t)];
-    std::copy(buf.begin(), buf.end(), out->index.begin() + out->offset[begin]);
-  }
-}
-
-// build_lists with two outputs filled in the same pass: append2(i, buf0, buf1)
-// appends to both; buffers holds two per thread.
-template <typename Append>
-void build_lists2(std::size_t n, std::vector<std::vector<Index>>* buffers, NeighborLists* out0, NeighborLists* out1,
-                  Append&& append) {
-  NeighborLists* const outs[2] = {out0, out1};
+// `outputs` lists are filled at once; buffers holds `outputs` per thread.
+template <std::size_t kOutputs, typename Append>
+void build_lists(std::size_t n, std::vector<ListBuffer>* buffers, NeighborLists* const (&outs)[kOutputs],
+                 Append&& append) {
   for (NeighborLists* out : outs) out->offset.assign(n + 1, 0);
   const int max_threads = omp_get_max_threads();
-  if (int(buffers->size()) < 2 * max_threads) buffers->resize(2 * std::size_t(max_threads));
+  if (buffers->size() < kOutputs * std::size_t(max_threads)) buffers->resize(kOutputs * std::size_t(max_threads));
   int used_threads = 1;
 #pragma omp parallel
   {
     const int t = omp_get_thread_num();
     const int nt = omp_get_num_threads();
-#pragma omp single
+#pragma omp single nowait
     used_threads = nt;
     const std::size_t begin = n * std::size_t(t) / std::size_t(nt);
     const std::size_t end = n * std::size_t(t + 1) / std::size_t(nt);
-    std::vector<Index>& buf0 = (*buffers)[2 * std::size_t(t)];
-    std::vector<Index>& buf1 = (*buffers)[2 * std::size_t(t) + 1];
-    buf0.clear();
-    buf1.clear();
+    ListBuffer* const buf = buffers->data() + kOutputs * std::size_t(t);
+    for (std::size_t o = 0; o < kOutputs; ++o) buf[o].size = 0;
     for (std::size_t i = begin; i < end; ++i) {
-      const std::size_t before0 = buf0.size(), before1 = buf1.size();
-      append(i, buf0, buf1);
-      out0->offset[i + 1] = Index(buf0.size() - before0);
-      out1->offset[i + 1] = Index(buf1.size() - before1);
+      std::size_t before[kOutputs];
+      for (std::size_t o = 0; o < kOutputs; ++o) before[o] = buf[o].size;
+      append(i, buf);
+      for (std::size_t o = 0; o < kOutputs; ++o) outs[o]->offset[i + 1] = Index(buf[o].size - before[o]);
     }
   }
   for (NeighborLists* out : outs) {
     for (std::size_t i = 0; i < n; ++i) out->offset[i + 1] += out->offset[i];
     out->index.resize(out->offset[n]);
   }
-  const std::ptrdiff_t parts = 2 * std::ptrdiff_t(used_threads);
+  // One copy per buffer of the first pass, whatever number of threads this
+  // region is granted (a runtime may grant fewer than it was asked for).
+  const std::ptrdiff_t parts = std::ptrdiff_t(kOutputs) * used_threads;
 #pragma omp parallel for schedule(static)
   for (std::ptrdiff_t p = 0; p < parts; ++p) {
-    const std::ptrdiff_t t = p / 2;
-    NeighborLists* out = outs[p % 2];
-    const std::size_t begin = n * std::size_t(t) / std::size_t(used_threads);
-    const std::vector<Index>& buf = (*buffers)[std::size_t(p)];
-    std::copy(buf.begin(), buf.end(), out->index.begin() + out->offset[begin]);
+    const std::size_t t = std::size_t(p) / kOutputs, o = std::size_t(p) % kOutputs;
+    const std::size_t begin = n * t / std::size_t(used_threads);
+    const ListBuffer& buf = (*buffers)[std::size_t(p)];
+    std::copy(buf.data.begin(), buf.data.begin() + std::ptrdiff_t(buf.size),
+              outs[o]->index.begin() + outs[o]->offset[begin]);
   }
 }
+
+constexpr Index kNoPoint = ~Index(0);
 
 }  // namespace
 
@@ -193,43 +169,40 @@ template <int D>
 void NeighborSearch<D>::find_with_exact(const VecArray<D>& xa, const std::vector<Real>& ha,
                                         const CellGrid<D>& grid_b, const std::vector<Real>& hb, bool same_set,
                                         Real margin, NeighborLists* candidates, NeighborLists* exact) {
-  build_lists2(xa.size(), &thread_buffers_, candidates, exact,
-               [&](std::size_t i, std::vector<Index>& cand, std::vector<Index>& near) {
-                 const Real hi = ha[i];
-                 grid_b.for_each_near(
-                     xa[i], hi,
-                     [&](Index j, const Vec<D>&, Real d2) {
-                       if (same_set && j == Index(i)) return;
-                       cand.push_back(j);
-                       const Real r = std::max(hi, hb[j]);
-                       if (d2 < r * r) near.push_back(j);
-                     },
-                     margin);
-               });
+  // hb is the radii grid_b was built from; the grid's sorted copy of them is read.
+  NeighborLists* const outs[2] = {candidates, exact};
+  build_lists(xa.size(), &thread_buffers_, outs, [&](std::size_t i, ListBuffer* buf) {
+    grid_b.gather(xa[i], ha[i], margin, same_set ? Index(i) : kNoPoint, &buf[0], &buf[1]);
+  });
 }
 
 template <int D>
 void NeighborSearch<D>::find(const VecArray<D>& xa, const std::vector<Real>& ha, const CellGrid<D>& grid_b,
                              bool same_set, NeighborLists* out, Real margin) {
-  build_lists(xa.size(), &thread_buffers_, out, [&](std::size_t i, std::vector<Index>& buf) {
-    grid_b.for_each_near(
-        xa[i], ha[i], [&](Index j, const Vec<D>&, Real) {
-          if (!(same_set && j == Index(i))) buf.push_back(j);
-        },
-        margin);
+  NeighborLists* const outs[1] = {out};
+  build_lists(xa.size(), &thread_buffers_, outs, [&](std::size_t i, ListBuffer* buf) {
+    grid_b.gather(xa[i], ha[i], margin, same_set ? Index(i) : kNoPoint, &buf[0], nullptr);
   });
 }
 
 template <int D>
 void NeighborSearch<D>::filter(const NeighborLists& candidates, const VecArray<D>& xa, const std::vector<Real>& ha,
                                const VecArray<D>& xb, const std::vector<Real>& hb, NeighborLists* out) {
-  build_lists(xa.size(), &thread_buffers_, out, [&](std::size_t i, std::vector<Index>& buf) {
+  NeighborLists* const outs[1] = {out};
+  build_lists(xa.size(), &thread_buffers_, outs, [&](std::size_t i, ListBuffer* buf) {
     const Vec<D> xi = xa[i];
     const Real hi = ha[i];
-    for (const Index* it = candidates.begin(i); it != candidates.end(i); ++it) {
-      const Real r = std::max(hi, hb[*it]);
-      if ((xi - xb[*it]).squaredNorm() < r * r) buf.push_back(*it);
+    const Index* const b = candidates.begin(i);
+    const std::size_t count = candidates.count(i);
+    Index* const o = buf[0].room(count);
+    std::size_t m = 0;
+    for (std::size_t c = 0; c < count; ++c) {
+      const Index j = b[c];
+      const Real r = std::max(hi, hb[j]);
+      o[m] = j;
+      m += std::size_t((xi - xb[j]).squaredNorm() < r * r);
     }
+    buf[0].size += m;
   });
 }
 

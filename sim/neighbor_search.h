@@ -16,7 +16,14 @@
 // per-thread buffers; the order is deterministic for a fixed thread count.
 
 #include <algorithm>
+#include <array>
+#include <type_traits>
 #include <vector>
+
+#if defined(__AVX512F__) && defined(__AVX512VL__)
+#include <immintrin.h>
+#define VSLSPH_GATHER_AVX512 1
+#endif
 
 #include "sim/types.h"
 
@@ -32,6 +39,19 @@ struct NeighborLists {
   const Index* begin(std::size_t i) const { return index.data() + offset[i]; }
   const Index* end(std::size_t i) const { return index.data() + offset[i + 1]; }
   std::size_t total() const { return index.size(); }
+};
+
+/// The growing output of one thread's list pass: entries [0, size) of data.
+/// room(extra) makes space for `extra` more entries without writing them, so
+/// a scan can store every candidate and advance `size` only past the accepted
+/// ones (no branch per candidate, no per-entry capacity check).
+struct ListBuffer {
+  std::vector<Index> data;
+  std::size_t size = 0;
+  Index* room(std::size_t extra) {
+    if (data.size() < size + extra) data.resize(std::max(2 * data.size(), size + extra));
+    return data.data() + size;
+  }
 };
 
 /// Points counting-sorted into a dense uniform grid over their bounding box.
@@ -54,7 +74,18 @@ class CellGrid {
   template <typename Visit>
   void for_each_near(const Vec<D>& x, Real r, Visit&& visit, Real margin = 0) const;
 
+  /// Appends to `out` every point j != skip with |x - x_j| < max(r, h_j) + margin,
+  /// in for_each_near's order, and, when `exact` is given, to it those with
+  /// |x - x_j| < max(r, h_j): the same entries as for_each_near, with the
+  /// same arithmetic, written without a branch per candidate.
+  void gather(const Vec<D>& x, Real r, Real margin, Index skip, ListBuffer* out, ListBuffer* exact) const;
+
  private:
+  /// The cell box [lo, hi] a query of radius r and margin scans; false if it
+  /// misses the grid.
+  bool query_box(const Vec<D>& x, Real r, Real margin, Eigen::Matrix<long, D, 1>* lo,
+                 Eigen::Matrix<long, D, 1>* hi) const;
+
   Vec<D> origin_ = Vec<D>::Zero();
   Real cell_size_ = 1;
   Real max_h_ = 0;
@@ -71,6 +102,7 @@ class CellGrid {
   std::vector<Index> cell_of_;     // scratch
   VecArray<D> xs_;                 // positions in sorted order
   std::vector<Real> hs_;           // radii in sorted order
+  std::array<std::vector<Real>, D> ps_;  // positions in sorted order, one array per axis (gather's SIMD path)
 };
 
 /// Owns the grids and buffers reused from step to step.
@@ -96,7 +128,7 @@ class NeighborSearch {
               const VecArray<D>& xb, const std::vector<Real>& hb, NeighborLists* out);
 
  private:
-  std::vector<std::vector<Index>> thread_buffers_;
+  std::vector<ListBuffer> thread_buffers_;
 };
 
 /// Brute-force O(N M) reference of NeighborSearch::find, for tests.
@@ -107,9 +139,9 @@ void find_neighbors_brute_force(const VecArray<D>& xa, const std::vector<Real>& 
 // ---------------------------------------------------------------------------
 
 template <int D>
-template <typename Visit>
-void CellGrid<D>::for_each_near(const Vec<D>& x, Real r, Visit&& visit, Real margin) const {
-  if (sorted_.empty()) return;
+inline bool CellGrid<D>::query_box(const Vec<D>& x, Real r, Real margin, Eigen::Matrix<long, D, 1>* lo_out,
+                                   Eigen::Matrix<long, D, 1>* hi_out) const {
+  if (sorted_.empty()) return false;
   // The largest h that can reach x: that of the cells around x's cell (see
   // near_max_h_), or of the whole set if x lies outside the grid or the margin
   // exceeds the one near_max_h_ was dilated for.
@@ -125,14 +157,23 @@ void CellGrid<D>::for_each_near(const Vec<D>& x, Real r, Visit&& visit, Real mar
     if (inside) h_near = near_max_h_[c];
   }
   const Real reach = (r > h_near ? r : h_near) + margin;
-  Eigen::Matrix<long, D, 1> lo, hi;
+  Eigen::Matrix<long, D, 1>& lo = *lo_out;
+  Eigen::Matrix<long, D, 1>& hi = *hi_out;
   for (int d = 0; d < D; ++d) {
     const Real a = (x[d] - reach - origin_[d]) / cell_size_;
     const Real b = (x[d] + reach - origin_[d]) / cell_size_;
-    if (b < 0 || a >= Real(dims_[d])) return;  // query entirely outside the grid
+    if (b < 0 || a >= Real(dims_[d])) return false;  // query entirely outside the grid
     lo[d] = a < 0 ? 0 : long(a);
     hi[d] = b >= Real(dims_[d]) ? dims_[d] - 1 : long(b);
   }
+  return true;
+}
+
+template <int D>
+template <typename Visit>
+void CellGrid<D>::for_each_near(const Vec<D>& x, Real r, Visit&& visit, Real margin) const {
+  Eigen::Matrix<long, D, 1> lo, hi;
+  if (!query_box(x, r, margin, &lo, &hi)) return;
   auto scan_row = [&](long row_base) {
     const Index kb = cell_start_[row_base + lo[0]];
     const Index ke = cell_start_[row_base + hi[0] + 1];
@@ -142,6 +183,96 @@ void CellGrid<D>::for_each_near(const Vec<D>& x, Real r, Visit&& visit, Real mar
       const Real reach_k = std::max(r, hs_[k]) + margin;
       if (d2 < reach_k * reach_k) visit(sorted_[k], dx, d2);
     }
+  };
+  if constexpr (D == 2) {
+    for (long cy = lo[1]; cy <= hi[1]; ++cy) scan_row(cy * dims_[0]);
+  } else {
+    for (long cz = lo[2]; cz <= hi[2]; ++cz)
+      for (long cy = lo[1]; cy <= hi[1]; ++cy) scan_row((cz * dims_[1] + cy) * dims_[0]);
+  }
+}
+
+template <int D>
+inline void CellGrid<D>::gather(const Vec<D>& x, Real r, Real margin, Index skip, ListBuffer* out,
+                                ListBuffer* exact) const {
+  Eigen::Matrix<long, D, 1> lo, hi;
+  if (!query_box(x, r, margin, &lo, &hi)) return;
+  const Vec<D>* const xs = xs_.data();
+  const Real* const hs = hs_.data();
+  const Index* const sorted = sorted_.data();
+#ifdef VSLSPH_GATHER_AVX512
+  // Eight candidates at a time: the same tests as the scalar loop below, the
+  // accepted indices packed in a register and stored whole (room for 8 more),
+  // d2 summed in the order of Vec<D>::squaredNorm (x^2 + y^2, then + z^2).
+  if constexpr (std::is_same_v<Real, double>) {
+    __m512d q[D];
+    for (int d = 0; d < D; ++d) q[d] = _mm512_set1_pd(x[d]);
+    const __m512d rv = _mm512_set1_pd(r), mv = _mm512_set1_pd(margin);
+    const __m256i skipv = _mm256_set1_epi32(int(skip));
+    const Real* ps[D];  // local copies: the stores below could alias the vectors' own pointers
+    for (int d = 0; d < D; ++d) ps[d] = ps_[d].data();
+    const Index* const cell_start = cell_start_.data();
+    auto scan_row_simd = [&](long row_base) {
+      const Index kb = cell_start[row_base + lo[0]];
+      const Index ke = cell_start[row_base + hi[0] + 1];
+      Index* o = out->room(ke - kb + 8);
+      Index* e = exact ? exact->room(ke - kb + 8) : nullptr;
+      std::size_t m = 0, me = 0;
+      for (Index k = kb; k < ke; k += 8) {
+        const __mmask8 valid = ke - k >= 8 ? __mmask8(0xFF) : __mmask8((1u << (ke - k)) - 1);
+        __m512d d2 = _mm512_setzero_pd();
+        for (int d = 0; d < D; ++d) {
+          const __m512d dx = _mm512_sub_pd(q[d], _mm512_maskz_loadu_pd(valid, ps[d] + k));
+          d2 = d == 0 ? _mm512_mul_pd(dx, dx) : _mm512_add_pd(d2, _mm512_mul_pd(dx, dx));
+        }
+        // (mask_max with every lane on: GCC 12's plain _mm512_max_pd warns of its undefined source)
+        const __m512d near = _mm512_mask_max_pd(rv, __mmask8(0xFF), rv, _mm512_maskz_loadu_pd(valid, hs + k));
+        const __m512d reach = _mm512_add_pd(near, mv);
+        const __m256i j = _mm256_maskz_loadu_epi32(valid, sorted + k);
+        const __mmask8 other = _mm256_mask_cmpneq_epi32_mask(valid, j, skipv);
+        const __mmask8 in = _mm512_mask_cmp_pd_mask(other, d2, _mm512_mul_pd(reach, reach), _CMP_LT_OQ);
+        _mm256_storeu_si256(reinterpret_cast<__m256i*>(o + m), _mm256_maskz_compress_epi32(in, j));
+        m += std::size_t(__builtin_popcount(in));
+        if (e) {
+          const __mmask8 in_e = _mm512_mask_cmp_pd_mask(other, d2, _mm512_mul_pd(near, near), _CMP_LT_OQ);
+          _mm256_storeu_si256(reinterpret_cast<__m256i*>(e + me), _mm256_maskz_compress_epi32(in_e, j));
+          me += std::size_t(__builtin_popcount(in_e));
+        }
+      }
+      out->size += m;
+      if (exact) exact->size += me;
+    };
+    if constexpr (D == 2) {
+      for (long cy = lo[1]; cy <= hi[1]; ++cy) scan_row_simd(cy * dims_[0]);
+    } else {
+      for (long cz = lo[2]; cz <= hi[2]; ++cz)
+        for (long cy = lo[1]; cy <= hi[1]; ++cy) scan_row_simd((cz * dims_[1] + cy) * dims_[0]);
+    }
+    return;
+  }
+#endif
+  auto scan_row = [&](long row_base) {
+    const Index kb = cell_start_[row_base + lo[0]];
+    const Index ke = cell_start_[row_base + hi[0] + 1];
+    Index* const o = out->room(ke - kb);
+    Index* const e = exact ? exact->room(ke - kb) : nullptr;
+    std::size_t m = 0, me = 0;
+    for (Index k = kb; k < ke; ++k) {
+      const Vec<D> dx = x - xs[k];
+      const Real d2 = dx.squaredNorm();
+      const Real near = std::max(r, hs[k]);
+      const Real reach_k = near + margin;
+      const Index j = sorted[k];
+      const bool other = j != skip;
+      o[m] = j;
+      m += std::size_t(other & (d2 < reach_k * reach_k));
+      if (e) {
+        e[me] = j;
+        me += std::size_t(other & (d2 < near * near));
+      }
+    }
+    out->size += m;
+    if (exact) exact->size += me;
   };
   if constexpr (D == 2) {
     for (long cy = lo[1]; cy <= hi[1]; ++cy) scan_row(cy * dims_[0]);

@@ -29,10 +29,14 @@ void update_neighbors(World<D>& w) {
     }
     motion = 2 * std::sqrt(disp2) + dh;
   }
+  using Clock = std::chrono::steady_clock;
+  const auto since = [](Clock::time_point t) { return std::chrono::duration<Real>(Clock::now() - t).count(); };
   if (same_storage && c.skin > 0 && motion < c.skin) {
     ++c.uses;
+    const auto t0 = Clock::now();
     w.search.filter(c.fluid, f.x, f.h, f.x, f.h, &w.fluid_neighbors);
     w.search.filter(c.boundary, f.x, f.h, w.boundary.x, w.boundary.h, &w.boundary_neighbors);
+    w.neighbor_filter_s += since(t0);
   } else {
     // A skin costs a wider search and a filter pass every step; it pays only
     // when the lists then serve several steps. Measured on the 3D dam break:
@@ -43,7 +47,10 @@ void update_neighbors(World<D>& w) {
     for (Real h : f.h) h_max = std::max(h_max, h);
     Real skin = w.skin_fraction * h_max;
     if (same_storage && c.uses > 0 && motion / Real(c.uses) > skin / 4) skin = 0;
+    auto t0 = Clock::now();
     w.fluid_grid.build(f.x, f.h);
+    w.neighbor_grid_s += since(t0);
+    t0 = Clock::now();
     if (skin > 0) {
       w.search.find_with_exact(f.x, f.h, w.fluid_grid, f.h, true, skin, &c.fluid, &w.fluid_neighbors);
       w.search.find_with_exact(f.x, f.h, w.boundary_grid, w.boundary.h, false, skin, &c.boundary,
@@ -52,6 +59,7 @@ void update_neighbors(World<D>& w) {
       w.search.find(f.x, f.h, w.fluid_grid, true, &w.fluid_neighbors);
       w.search.find(f.x, f.h, w.boundary_grid, false, &w.boundary_neighbors);
     }
+    w.neighbor_find_s += since(t0);
     c.skin = skin;
     c.x_ref = f.x;
     c.h_ref = f.h;

@@ -69,6 +69,9 @@ struct World {
   /// to step so that a step allocates nothing).
   std::vector<Real> scratch;
   Real neighbor_search_s = 0;        ///< wall time spent in update_neighbors, accumulated, s
+  /// Parts of neighbor_search_s, accumulated, s: the fluid grid's build, the
+  /// grid searches (fluid and boundary lists) and the filters of candidate lists.
+  Real neighbor_grid_s = 0, neighbor_find_s = 0, neighbor_filter_s = 0;
 
   /// Verlet candidate lists: pairs closer than max(h_i, h_j) + skin when they
   /// were built. Each step's exact lists are filtered from them; they are

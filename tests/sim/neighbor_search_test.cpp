@@ -56,6 +56,78 @@ void check_against_brute_force(double h_lo, double h_hi, unsigned seed) {
   expect_same_sets(fast, slow);
 }
 
+// One h for every point (fixed-h solvers): the grid skips its per-cell table
+// of the largest h; queries of a smaller and of a larger radius than the grid's.
+template <int D>
+void check_uniform_h(unsigned seed) {
+  VecArray<D> x, y;
+  std::vector<Real> h, hy;
+  random_cloud<D>(D == 2 ? 3000 : 4000, 0.05, 0.05, seed, &x, &h);
+  random_cloud<D>(800, 0.08, 0.08, seed + 1, &y, &hy);
+  CellGrid<D> grid, grid_y;
+  grid.build(x, h);
+  grid_y.build(y, hy);
+  NeighborSearch<D> search;
+  NeighborLists fast, slow;
+  search.find(x, h, grid, true, &fast);
+  find_neighbors_brute_force<D>(x, h, x, h, true, &slow);
+  expect_same_sets(fast, slow);
+  search.find(x, h, grid_y, false, &fast);  // r = 0.05 m below the grid's 0.08 m
+  find_neighbors_brute_force<D>(x, h, y, hy, false, &slow);
+  expect_same_sets(fast, slow);
+  search.find(y, hy, grid, false, &fast);  // r = 0.08 m above the grid's 0.05 m
+  find_neighbors_brute_force<D>(y, hy, x, h, false, &slow);
+  expect_same_sets(fast, slow);
+}
+
+TEST(NeighborSearch, UniformHMatchesBruteForce2D) { check_uniform_h<2>(31); }
+TEST(NeighborSearch, UniformHMatchesBruteForce3D) { check_uniform_h<3>(32); }
+
+// find and find_with_exact give for_each_near's entries in for_each_near's
+// order (the solvers' sums, hence their results, depend on the order), with
+// and without a margin, for random and for uniform h.
+template <int D>
+void check_order(double h_lo, double h_hi, unsigned seed) {
+  VecArray<D> x;
+  std::vector<Real> h;
+  random_cloud<D>(2000, h_lo, h_hi, seed, &x, &h);
+  CellGrid<D> grid;
+  grid.build(x, h);
+  NeighborSearch<D> search;
+  for (const Real margin : {Real(0), Real(0.15) * h_hi}) {
+    NeighborLists reference, near_reference;
+    for (std::size_t i = 0; i < x.size(); ++i) {
+      grid.for_each_near(
+          x[i], h[i],
+          [&](Index j, const Vec<D>&, Real d2) {
+            if (j == Index(i)) return;
+            reference.index.push_back(j);
+            const Real r = std::max(h[i], h[j]);
+            if (d2 < r * r) near_reference.index.push_back(j);
+          },
+          margin);
+      reference.offset.push_back(Index(reference.index.size()));
+      near_reference.offset.push_back(Index(near_reference.index.size()));
+    }
+    NeighborLists found, candidates, exact;
+    search.find(x, h, grid, true, &found, margin);
+    EXPECT_EQ(found.offset, reference.offset);
+    EXPECT_EQ(found.index, reference.index);
+    search.find_with_exact(x, h, grid, h, true, margin, &candidates, &exact);
+    EXPECT_EQ(candidates.index, reference.index);
+    EXPECT_EQ(exact.offset, near_reference.offset);
+    EXPECT_EQ(exact.index, near_reference.index);
+    NeighborLists filtered;
+    search.filter(candidates, x, h, x, h, &filtered);
+    EXPECT_EQ(filtered.index, near_reference.index);
+    EXPECT_GT(near_reference.index.size(), x.size());
+  }
+}
+
+TEST(NeighborSearch, ListsKeepForEachNearOrder2D) { check_order<2>(0.02, 0.06, 41); }
+TEST(NeighborSearch, ListsKeepForEachNearOrder3D) { check_order<3>(0.06, 0.12, 42); }
+TEST(NeighborSearch, ListsKeepForEachNearOrderUniformH3D) { check_order<3>(0.1, 0.1, 43); }
+
 TEST(NeighborSearch, MatchesBruteForce2D) { check_against_brute_force<2>(0.01, 0.06, 1); }
 TEST(NeighborSearch, MatchesBruteForce3D) { check_against_brute_force<3>(0.02, 0.12, 2); }
 TEST(NeighborSearch, MatchesBruteForceWideRange2D) { check_against_brute_force<2>(0.001, 0.2, 3); }
