@@ -15,24 +15,24 @@ foreach(target scene mesh checkpoint particle_vdb)
 endforeach()
 target_link_libraries(scene_fuzzer PRIVATE vslsph_surface)  # the surface section's parser
 
-if(VSLSPH_BUILD_TESTS)
-  add_test(NAME fuzz_seeds COMMAND make_seeds ${fuzz_dir})
-  set_tests_properties(fuzz_seeds PROPERTIES LABELS slow FIXTURES_SETUP fuzz_seeds)
-  foreach(target scene mesh checkpoint particle_vdb)
-    set(dict)
-    if(target STREQUAL scene)
-      set(seeds ${PROJECT_SOURCE_DIR}/scenes)
-      set(dict -dict=${CMAKE_CURRENT_SOURCE_DIR}/scene.dict)
-    else()
-      set(seeds ${fuzz_dir}/${target})
-    endif()
-    # -timeout: one input taking over 10 s is a finding (a hang); -rss_limit_mb: so is 2 GiB. An impossible
-    # allocation throws std::bad_alloc as it does without ASan (allocator_may_return_null), for the reader to answer.
-    add_test(NAME fuzz_${target}
-             COMMAND ${target}_fuzzer -max_total_time=${VSLSPH_FUZZ_SECONDS} -timeout=10 -rss_limit_mb=2048
-                     -print_final_stats=1 ${dict} ${fuzz_dir}/corpus/${target} ${seeds})
-    set_tests_properties(fuzz_${target} PROPERTIES LABELS slow FIXTURES_REQUIRED fuzz_seeds
-                         TIMEOUT 600 ENVIRONMENT
-                         "OMP_NUM_THREADS=1;LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp;ASAN_OPTIONS=allocator_may_return_null=1")
-  endforeach()
-endif()
+# Registered with or without VSLSPH_BUILD_TESTS: they run the fuzz targets, not GoogleTest.
+add_test(NAME fuzz_seeds COMMAND make_seeds ${fuzz_dir})
+set_tests_properties(fuzz_seeds PROPERTIES LABELS slow FIXTURES_SETUP fuzz_seeds)
+foreach(target scene mesh checkpoint particle_vdb)
+  set(dict)
+  if(target STREQUAL scene)
+    set(seeds ${PROJECT_SOURCE_DIR}/scenes)
+    set(dict -dict=${CMAKE_CURRENT_SOURCE_DIR}/scene.dict)
+  else()
+    set(seeds ${fuzz_dir}/${target})
+  endif()
+  # -timeout: one input taking over 10 s is a finding (a hang); -rss_limit_mb: so is 2 GiB, and (libFuzzer's
+  # malloc limit defaults to it) so is any single allocation above 2 GiB. allocator_may_return_null: an impossible
+  # malloc returns NULL as without ASan; ASan 14's operator new cannot throw std::bad_alloc and aborts instead.
+  add_test(NAME fuzz_${target}
+           COMMAND ${target}_fuzzer -max_total_time=${VSLSPH_FUZZ_SECONDS} -timeout=10 -rss_limit_mb=2048
+                   -print_final_stats=1 ${dict} ${fuzz_dir}/corpus/${target} ${seeds})
+  set_tests_properties(fuzz_${target} PROPERTIES LABELS slow FIXTURES_REQUIRED fuzz_seeds
+                       TIMEOUT 600 ENVIRONMENT
+                       "OMP_NUM_THREADS=1;LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp;ASAN_OPTIONS=allocator_may_return_null=1")
+endforeach()
