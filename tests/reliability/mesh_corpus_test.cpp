@@ -14,6 +14,7 @@
 
 #include "sim/json_reader.h"
 #include "sim/mesh/mesh_loader.h"
+#include "tests/reliability/memory_cap.h"
 
 namespace vslsph {
 namespace {
@@ -27,8 +28,7 @@ std::string slurp(const fs::path& p) {
 }
 
 TEST(MeshCorpus, MalformedMeshesAreRefusedClearly) {
-  rlimit limit{rlim_t(6) << 30, rlim_t(6) << 30};
-  ASSERT_EQ(setrlimit(RLIMIT_AS, &limit), 0);
+  ASSERT_EQ(test::cap_address_space(rlim_t(6) << 30), "");
   const fs::path dir = fs::temp_directory_path() / ("vslsph_meshes_" + std::to_string(::getpid()));
   fs::create_directories(dir);
   const TriMesh tank = load_mesh(std::string(VSLSPH_SOURCE_DIR) + "/assets/tank/tank.obj", "s.json", "m");

@@ -24,6 +24,7 @@
 #include "render/preview/preview_settings.h"
 #include "render/render_settings.h"
 #include "surface/surface_params.h"
+#include "tests/reliability/memory_cap.h"
 
 namespace vslsph {
 namespace {
@@ -212,8 +213,7 @@ Outcome answer(const std::string& text, const std::string& file) {
 TEST(SceneCorpus, MutationsOfTheRealScenesAreRefusedClearly) {
   // A cap on memory: an allocation sized from an absurd input fails here
   // instead of swapping the shared machine.
-  rlimit limit{rlim_t(6) << 30, rlim_t(6) << 30};
-  ASSERT_EQ(setrlimit(RLIMIT_AS, &limit), 0);
+  ASSERT_EQ(test::cap_address_space(rlim_t(6) << 30), "");
   std::size_t tried = 0, refused = 0, must = 0, stage_tried = 0, stage_refused = 0;
   std::vector<std::pair<fs::path, std::string>> bases;
   for (const fs::path& path : real_scenes()) bases.emplace_back(path, slurp(path));
