@@ -70,7 +70,12 @@ void check_vdb_header(const std::string& path) {
   if (w.size() < 8) return;  // OpenVDB says "not a VDB file"
   if (w.get<std::int64_t>("the magic number") != 0x56444220) return;
   const std::uint32_t version = w.get<std::uint32_t>("the file version");
-  if (version < 222 || version > 1000) return;  // an older layout, or not ours to judge
+  // 222 is OpenVDB 2.0's layout (compressed node masks), the oldest this walk
+  // knows; every particle file (VDB Points, OpenVDB 3 and later) is newer. An
+  // older or absurd version is refused here: OpenVDB 10 read a 293-byte file
+  // claiming version 0 for over 10 s (fuzz_crash_openvdb_metadata_timeout).
+  if (version < 222 || version > 1000)
+    w.corrupt("file format version " + std::to_string(version) + ", expected 222 (OpenVDB 2.0) or later");
   w.skip(4 + 4 + 1 + 36, "the library version and UUID");
   w.meta_map("the file's metadata");
   const std::int32_t grids = w.get<std::int32_t>("the grid count");

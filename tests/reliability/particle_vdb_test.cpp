@@ -39,6 +39,21 @@ TEST(ParticleVdb, CorruptBlockSizeIsAnErrorNamingTheFile) {
   }
 }
 
+// Found by the fuzzer: 293 bytes with the VDB magic number and file format
+// version 0, which OpenVDB 10 kept reading (its metadata loop) for over 10 s.
+TEST(ParticleVdb, ImpossibleFormatVersionIsRefusedBeforeOpenVdbReadsIt) {
+  const std::string path =
+      std::string(VSLSPH_SOURCE_DIR) + "/tests/reliability/data/fuzz_crash_openvdb_metadata_timeout";
+  try {
+    read_particle_frame_vdb(path);
+    ADD_FAILURE() << "a corrupt file was accepted";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find(path + ": corrupt VDB file: file format version 0, expected 222"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
 TEST(ParticleVdb, WrittenFrameStillReadsBack) {
   ParticleFrame f;
   for (int i = 0; i < 10; ++i) f.position.push_back({0.01f * float(i), 0.5f, 0.25f});
