@@ -36,6 +36,17 @@ void expect_same_sets(const NeighborLists& a, const NeighborLists& b) {
   EXPECT_GT(total, a.size()) << "the test cloud should have several neighbours per particle";
 }
 
+// find over grid_b (built from xb, hb) gives the brute-force sets.
+template <int D>
+void expect_find_matches_brute_force(const VecArray<D>& xa, const std::vector<Real>& ha, const CellGrid<D>& grid_b,
+                                     const VecArray<D>& xb, const std::vector<Real>& hb, bool same_set) {
+  NeighborSearch<D> search;
+  NeighborLists fast, slow;
+  search.find(xa, ha, grid_b, same_set, &fast);
+  find_neighbors_brute_force<D>(xa, ha, xb, hb, same_set, &slow);
+  expect_same_sets(fast, slow);
+}
+
 template <int D>
 void check_against_brute_force(double h_lo, double h_hi, unsigned seed) {
   VecArray<D> x, y;
@@ -45,15 +56,9 @@ void check_against_brute_force(double h_lo, double h_hi, unsigned seed) {
   CellGrid<D> grid, grid_y;
   grid.build(x, h);
   grid_y.build(y, hy);
-  NeighborSearch<D> search;
-  NeighborLists fast, slow;
-  search.find(x, h, grid, true, &fast);
-  find_neighbors_brute_force<D>(x, h, x, h, true, &slow);
-  expect_same_sets(fast, slow);
+  expect_find_matches_brute_force<D>(x, h, grid, x, h, true);
   // Across two sets: each set's radii matter (the boundary case).
-  search.find(x, h, grid_y, false, &fast);
-  find_neighbors_brute_force<D>(x, h, y, hy, false, &slow);
-  expect_same_sets(fast, slow);
+  expect_find_matches_brute_force<D>(x, h, grid_y, y, hy, false);
 }
 
 // One h for every point (fixed-h solvers): the grid skips its per-cell table
@@ -67,17 +72,9 @@ void check_uniform_h(unsigned seed) {
   CellGrid<D> grid, grid_y;
   grid.build(x, h);
   grid_y.build(y, hy);
-  NeighborSearch<D> search;
-  NeighborLists fast, slow;
-  search.find(x, h, grid, true, &fast);
-  find_neighbors_brute_force<D>(x, h, x, h, true, &slow);
-  expect_same_sets(fast, slow);
-  search.find(x, h, grid_y, false, &fast);  // r = 0.05 m below the grid's 0.08 m
-  find_neighbors_brute_force<D>(x, h, y, hy, false, &slow);
-  expect_same_sets(fast, slow);
-  search.find(y, hy, grid, false, &fast);  // r = 0.08 m above the grid's 0.05 m
-  find_neighbors_brute_force<D>(y, hy, x, h, false, &slow);
-  expect_same_sets(fast, slow);
+  expect_find_matches_brute_force<D>(x, h, grid, x, h, true);
+  expect_find_matches_brute_force<D>(x, h, grid_y, y, hy, false);  // r = 0.05 m below the grid's 0.08 m
+  expect_find_matches_brute_force<D>(y, hy, grid, x, h, false);   // r = 0.08 m above the grid's 0.05 m
 }
 
 TEST(NeighborSearch, UniformHMatchesBruteForce2D) { check_uniform_h<2>(31); }
