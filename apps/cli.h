@@ -50,5 +50,6 @@ Command add_preview_command(CLI::App& app);
 Command add_video_command(CLI::App& app);
 Command add_run_command(CLI::App& app);
 Command add_study_command(CLI::App& app);
+Command add_bench_command(CLI::App& app);
 
 }  // namespace vslsph::cli

@@ -33,6 +33,7 @@ int main(int argc, char** argv) {
       cli::add_video_command(app),
       cli::add_run_command(app),
       cli::add_study_command(app),
+      cli::add_bench_command(app),
   };
 
   try {
