@@ -23,7 +23,7 @@ const std::vector<std::string> kAxes = {"method", "dt", "cfl", "speed_of_sound",
                                         "particle_radius"};
 // Keys an EOS solver block shares with another EOS method (same fluid for WCSPH and VSLSPH).
 const std::vector<std::string> kEosKeys = {"speed_of_sound", "stiffness", "eos", "exponent",
-                                           "clamp_negative_pressure"};
+                                           "clamp_negative_pressure", "tension_limit"};
 
 nlohmann::json read_json(const std::string& path, const std::string& what) {
   std::ifstream in(path);

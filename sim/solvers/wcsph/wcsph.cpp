@@ -53,7 +53,7 @@ Real default_speed_of_sound(const Scene& scene) { return std::max(Real(10) * ref
 Real EquationOfState::pressure(Real rho) const {
   const Real ratio = rho / rest_density;
   Real p = kind == Kind::kTait ? stiffness * (std::pow(ratio, exponent) - 1) : stiffness * (ratio - 1);
-  return clamp_negative ? std::max(p, Real(0)) : p;
+  return clamp_negative ? std::max(p, Real(0) - tension_limit) : p;
 }
 
 Real EquationOfState::density(Real p) const {
@@ -85,7 +85,7 @@ void adami_boundary_term(const World<D>& w, const EquationOfState& eos, std::vec
   for (std::size_t k = 0; k < b.size(); ++k) {
     if (!(den[k] > 0)) continue;
     Real p = num[k] / den[k];
-    if (eos.clamp_negative) p = std::max(p, Real(0));
+    if (eos.clamp_negative) p = std::max(p, Real(0) - eos.tension_limit);
     const Real rho = eos.density(p);
     (*term)[k] = rho > 0 ? p / (rho * rho) : Real(0);
   }
@@ -101,6 +101,9 @@ EquationOfState EquationOfState::read(JsonObject& params, const Scene& scene, co
     eos.exponent = 1;
   }
   eos.clamp_negative = params.boolean("clamp_negative_pressure", true);
+  eos.tension_limit = params.positive("tension_limit", 0, true);
+  if (!eos.clamp_negative && eos.tension_limit > 0)
+    params.fail("tension_limit", "bounds the clamp; it needs \"clamp_negative_pressure\": true");
   if (params.has("stiffness") && params.has("speed_of_sound"))
     params.fail("stiffness", "give either stiffness (Pa) or speed_of_sound (m/s), not both");
   // dp/drho at rest = stiffness * exponent / rho0 = c^2.

@@ -9,7 +9,8 @@
 //                    the domain floor (a Mach number of about 0.1, density error about 1%)
 //   stiffness        B or k in Pa, instead of speed_of_sound (not both)
 //   exponent         gamma for Tait, default 7
-//   clamp_negative_pressure  true (default): p = max(p, 0), no tensile instability at the surface
+//   clamp_negative_pressure  true (default): p = max(p, -tension_limit), no tensile instability at the surface
+//   tension_limit    Pa, >= 0, default 0: the largest tension (negative pressure) the clamp lets through
 //   boundary_pressure "akinci" (default) | "adami": the wall term (BoundaryPressure below)
 //   density          "summation" (default) | "continuity"; density_diffusion {"model", "delta"}
 //                    (sim/density_diffusion.h)
@@ -35,11 +36,12 @@ struct EquationOfState {
   Real exponent = 7;         ///< Tait gamma
   Real speed_of_sound = 0;   ///< c, m/s (derived from stiffness when given)
   bool clamp_negative = true;
+  Real tension_limit = 0;    ///< Pa: with clamp_negative, p >= -tension_limit
 
   Real pressure(Real rho) const;
   /// The inverse, rho(p) in kg/m^D (p > -stiffness for Tait).
   Real density(Real p) const;
-  /// Reads eos, speed_of_sound | stiffness, exponent, clamp_negative_pressure.
+  /// Reads eos, speed_of_sound | stiffness, exponent, clamp_negative_pressure, tension_limit.
   static EquationOfState read(JsonObject& params, const Scene& scene, const char* default_kind);
 };
 

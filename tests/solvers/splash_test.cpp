@@ -1,0 +1,121 @@
+// Splash (issue 9): the run-up jet of a dam break on the far wall breaks into
+// single particles because a particle below rest density has p = max(p, 0) = 0
+// and feels no pull from its neighbours, so a thinning sheet spreads
+// ballistically until its particles lose every neighbour. A small allowed
+// tension ("tension_limit", Pa) holds the sheet together. These tests count
+// loose particles (fewer than 3 fluid neighbours within the support h0) after
+// the impact on the tiny 2D dam break (400 particles), with and without it.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <functional>
+#include <vector>
+#include <string>
+
+#include "sim/solvers/wcsph/wcsph.h"
+#include "tests/solvers/solver_test_util.h"
+
+namespace vslsph {
+namespace {
+
+struct SplashResult {
+  int loose = 0;           // particles with < 3 fluid neighbours within h0 at the end
+  int particles = 0;
+  double front_m = 0;      // front at 0.3 s, m: mean x of the 10 foremost particles with >= 3 neighbours
+  double energy_j = 0;     // kinetic + potential energy at the end, J/m
+  double energy0_j = 0;    // at the start
+};
+
+template <int D>
+int fluid_neighbours(const World<D>& w, std::size_t i, double radius) {
+  int n = 0;
+  for (std::size_t j = 0; j < w.fluid.size(); ++j)
+    if (j != i && (w.fluid.x[i] - w.fluid.x[j]).norm() < radius) ++n;
+  return n;
+}
+
+template <int D>
+double mechanical_energy(const World<D>& w) {
+  double e = 0;
+  for (std::size_t i = 0; i < w.fluid.size(); ++i)
+    e += w.fluid.mass[i] * (0.5 * w.fluid.v[i].squaredNorm() - w.gravity.dot(w.fluid.x[i]));
+  return e;
+}
+
+// The tiny 2D dam break (0.4 m column, 1.6 m tank, r = 1 cm) with `solver_extra`
+// added to its WCSPH or VSLSPH block; front at 0.3 s (before the wall), loose
+// count and energy at 0.8 s (0.35 s after the front reached the far wall).
+SplashResult run_dam_break(const std::string& method, const std::string& solver_extra) {
+  const std::string text =
+      R"({"name": "splash", "dimension": 2, "particle_radius": 0.01, "gravity": [0, -9.81],
+          "domain": {"min": [0, 0], "max": [1.6, 0.8]}, "fluid": [{"box": {"min": [0, 0], "max": [0.4, 0.4]}}],
+          "time": {"end": 0.8, "fps": 25, "cfl": 0.4, "dt_max": 0.002},
+          "solver": {"method": ")" + method + "\"" + solver_extra + R"(},
+          "effects": {"viscosity": {"nu": 1e-4}}})";
+  const Scene scene = parse_scene(text, "splash.json");
+  Simulation<2> sim(scene);
+  SplashResult r;
+  r.energy0_j = mechanical_energy(sim.world());
+  const double h0 = scene.support();
+  FrameAccumulator acc;
+  sim.advance_to(0.3, &acc);
+  std::vector<double> xs;
+  for (std::size_t i = 0; i < sim.world().fluid.size(); ++i)
+    if (fluid_neighbours(sim.world(), i, h0) >= 3) xs.push_back(sim.world().fluid.x[i][0]);
+  // The front: the mean x of the 10 foremost connected particles (one particle alone
+  // moves it by a spacing).
+  std::sort(xs.begin(), xs.end(), std::greater<double>());
+  const std::size_t k = std::min<std::size_t>(10, xs.size());
+  for (std::size_t i = 0; i < k; ++i) r.front_m += xs[i] / double(k);
+  sim.advance_to(0.8, &acc);
+  const World<2>& w = sim.world();
+  r.particles = int(w.fluid.size());
+  for (std::size_t i = 0; i < w.fluid.size(); ++i) r.loose += fluid_neighbours(w, i, h0) < 3;
+  r.energy_j = mechanical_energy(w);
+  std::printf("%s%s: %d of %d loose at 0.8 s, front %.3f m at 0.3 s, energy %.1f -> %.1f J/m\n", method.c_str(),
+              solver_extra.c_str(), r.loose, r.particles, r.front_m, r.energy0_j, r.energy_j);
+  return r;
+}
+
+// Bound: at most 22 of the 400 particles loose at 0.8 s with a tension limit of
+// 1 kPa (2D: N/m; a quarter of rho0 g H here). Measured 17 (WCSPH) and 9 (VSLSPH);
+// without it the same runs leave 30 and 27 loose, which the test also checks, so
+// that the bound can fail.
+constexpr int kLooseBound = 22;
+
+class Splash2D : public testing::TestWithParam<const char*> {};
+TEST_P(Splash2D, TensionLimitKeepsTheRunUpJetTogether) {
+  const SplashResult with = run_dam_break(GetParam(), R"(, "tension_limit": 1000)");
+  const SplashResult without = run_dam_break(GetParam(), "");
+  EXPECT_LE(with.loose, kLooseBound);
+  EXPECT_GT(without.loose, kLooseBound) << "the clamped run has no more loose particles: the test tests nothing";
+  // Not bought by damping: the front before the wall within 2 cm (one spacing), and
+  // the mechanical energy at 0.8 s within 5 % of the clamped run's.
+  EXPECT_NEAR(with.front_m, without.front_m, 0.02);
+  EXPECT_NEAR(with.energy_j, without.energy_j, 0.05 * without.energy_j);
+}
+INSTANTIATE_TEST_SUITE_P(Solvers, Splash2D, testing::Values("wcsph", "vslsph"));
+
+TEST(TensionLimit, BoundsTheNegativePressure) {
+  const Scene scene = parse_scene(
+      R"({"dimension": 2, "particle_radius": 0.01, "domain": {"min": [0, 0], "max": [1, 1]},
+          "fluid": [{"box": {"min": [0, 0], "max": [0.2, 0.2]}}], "time": {"end": 0.1}})",
+      "eos.json");
+  const nlohmann::json block = nlohmann::json::parse(R"({"speed_of_sound": 20, "eos": "linear", "tension_limit": 500})");
+  JsonObject params(block, "solver", "eos.json");
+  const EquationOfState eos = EquationOfState::read(params, scene, "tait");
+  EXPECT_NEAR(eos.pressure(1000 * (1 + 1e-3)), 400.0, 1e-6);  // k (rho/rho0 - 1), k = rho0 c^2
+  EXPECT_NEAR(eos.pressure(1000 * (1 - 1e-6)), -0.4, 1e-6);   // a small tension passes
+  EXPECT_DOUBLE_EQ(eos.pressure(500), -500.0);                 // a large one is cut at the limit
+}
+
+TEST(TensionLimit, NeedsTheClamp) {
+  const std::string scene_text = R"({"dimension": 2, "particle_radius": 0.01,
+      "domain": {"min": [0, 0], "max": [1, 1]}, "fluid": [{"box": {"min": [0, 0], "max": [0.2, 0.2]}}],
+      "time": {"end": 0.1}, "solver": {"method": "wcsph", "clamp_negative_pressure": false, "tension_limit": 100}})";
+  EXPECT_THROW(Simulation<2>(parse_scene(scene_text, "bad.json")), InputError);
+}
+
+}  // namespace
+}  // namespace vslsph
