@@ -10,7 +10,9 @@
 //   stiffness        B or k in Pa, instead of speed_of_sound (not both)
 //   exponent         gamma for Tait, default 7
 //   clamp_negative_pressure  true (default): p = max(p, -tension_limit), no tensile instability at the surface
-//   tension_limit    Pa, >= 0, default 0: the largest tension (negative pressure) the clamp lets through
+//   tension_limit    Pa, >= 0, default 0: the largest tension (negative pressure) the clamp lets
+//                    through: a bounded tension holds thin sheets together, where no clamp at all
+//                    pulls the summation density's under-dense free surface in (docs/solvers.md, "Splash")
 //   boundary_pressure "akinci" (default) | "adami": the wall term (BoundaryPressure below)
 //   density          "summation" (default) | "continuity"; density_diffusion {"model", "delta"}
 //                    (sim/density_diffusion.h)
