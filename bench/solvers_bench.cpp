@@ -14,8 +14,10 @@
 // rebuilds (grid searches), fluid_pairs_k and boundary_pairs_k (thousands of list
 // entries per step), cand_over_exact (candidate over exact entries on the steps
 // served by candidate lists), iterations, density_err_mean_pct,
-// density_err_max_pct, steps, particles.
+// density_err_max_pct, steps, particles, and cpu_ms_per_step (CPU time of all
+// threads per step: the figure to compare on a loaded machine).
 #include <benchmark/benchmark.h>
+#include <time.h>
 
 #include <algorithm>
 #include <chrono>
@@ -30,6 +32,15 @@
 
 namespace vslsph {
 namespace {
+
+// CPU seconds of every thread of this process so far. On a loaded machine the
+// wall time of a step also counts the time other processes held the cores;
+// the CPU time does not (run with OMP_WAIT_POLICY=PASSIVE, or it counts spinning).
+double process_cpu_s() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
+}
 
 struct BenchConfig {
   std::string scene = std::string(VSLSPH_SOURCE_DIR) + "/scenes/dam_break_3d.json";
@@ -51,6 +62,7 @@ void run_method(benchmark::State& state, const Scene& scene, const std::string& 
     const auto rebuilds_before = sim.world().neighbor_rebuilds;
     double fluid_pairs = 0, boundary_pairs = 0, candidate_pairs = 0, exact_on_candidate_steps = 0;
     const auto start = std::chrono::steady_clock::now();
+    const double cpu_start = process_cpu_s();
     double measure_s = 0;  // time spent on the error figures below, not the solver's
     while (sim.world().time_s < end_s - 1e-12) {
       const StepReport r = sim.step(end_s - sim.world().time_s);
@@ -74,6 +86,7 @@ void run_method(benchmark::State& state, const Scene& scene, const std::string& 
       measure_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - m0).count();
     }
     const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const double cpu_s = process_cpu_s() - cpu_start;
     state.PauseTiming();
     const double ns = sim.world().neighbor_search_s - ns_before;
     state.counters["steps"] = double(steps);
@@ -95,6 +108,8 @@ void run_method(benchmark::State& state, const Scene& scene, const std::string& 
     state.counters["density_err_mean_pct"] = 100 * err_sum / double(steps);
     state.counters["density_err_max_pct"] = 100 * err_max;
     state.counters["ms_per_step"] = 1e3 * (wall_s - measure_s) / double(steps);
+    // measure_s runs on one thread, so its wall time is its CPU time.
+    state.counters["cpu_ms_per_step"] = 1e3 * (cpu_s - measure_s) / double(steps);
     state.ResumeTiming();
   }
 }
