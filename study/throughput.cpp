@@ -47,8 +47,8 @@ std::string first_line_of(const char* path, const char* prefix) {
   std::ifstream in(path);
   for (std::string line; std::getline(in, line);) {
     if (line.compare(0, std::char_traits<char>::length(prefix), prefix) != 0) continue;
-    const auto colon = line.find(':');
-    return colon == std::string::npos ? line : line.substr(line.find_first_not_of(" \t", colon + 1));
+    const auto value = line.find_first_not_of(" \t", line.find(':') + 1);
+    return line.find(':') == std::string::npos || value == std::string::npos ? "" : line.substr(value);
   }
   return "";
 }
