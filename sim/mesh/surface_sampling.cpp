@@ -41,8 +41,12 @@ class PointHash {
   }
 
  private:
+  // Clamped before the conversion: a mesh scaled to absurd coordinates (a
+  // malformed scene) must not reach the undefined float-to-long cast; the key
+  // keeps 21 bits of each index anyway.
+  static long index_of(Real q) { return long(std::clamp(std::floor(q), Real(-1e15), Real(1e15))); }
   std::array<long, 3> cell_of(const Vec3& x) const {
-    return {long(std::floor(x[0] / cell_)), long(std::floor(x[1] / cell_)), long(std::floor(x[2] / cell_))};
+    return {index_of(x[0] / cell_), index_of(x[1] / cell_), index_of(x[2] / cell_)};
   }
   static std::uint64_t key(const std::array<long, 3>& c) {
     return (std::uint64_t(c[0] & 0x1fffff) << 42) | (std::uint64_t(c[1] & 0x1fffff) << 21) |
