@@ -71,6 +71,7 @@ class DensityIntegrator {
   void save(const World<D>& world);
   void restore(World<D>& world);
   void advance(World<D>& world, Real dt_s, Real speed_of_sound);
+  std::size_t heap_bytes() const { return vslsph::heap_bytes(saved_) + vslsph::heap_bytes(rate_) + vslsph::heap_bytes(v_new_); }
 
  private:
   DensityScheme scheme_;

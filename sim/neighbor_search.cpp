@@ -114,6 +114,22 @@ void CellGrid<D>::build(const VecArray<D>& x, const std::vector<Real>& h, Real m
   }
 }
 
+template <int D>
+std::size_t CellGrid<D>::heap_bytes() const {
+  std::size_t bytes = vslsph::heap_bytes(cell_start_) + vslsph::heap_bytes(near_max_h_) +
+                      vslsph::heap_bytes(dilate_scratch_) + vslsph::heap_bytes(fill_) + vslsph::heap_bytes(sorted_) +
+                      vslsph::heap_bytes(cell_of_) + vslsph::heap_bytes(xs_) + vslsph::heap_bytes(hs_);
+  for (const auto& p : ps_) bytes += vslsph::heap_bytes(p);
+  return bytes;
+}
+
+template <int D>
+std::size_t NeighborSearch<D>::heap_bytes() const {
+  std::size_t bytes = vslsph::heap_bytes(thread_buffers_);
+  for (const ListBuffer& b : thread_buffers_) bytes += vslsph::heap_bytes(b.data);
+  return bytes;
+}
+
 namespace {
 
 // Builds CSR lists in one parallel pass: each thread appends the neighbours of
@@ -146,7 +162,7 @@ void build_lists(std::size_t n, std::vector<ListBuffer>* buffers, NeighborLists*
   }
   for (NeighborLists* out : outs) {
     for (std::size_t i = 0; i < n; ++i) out->offset[i + 1] += out->offset[i];
-    out->index.resize(out->offset[n]);
+    resize_with_slack(out->index, out->offset[n]);
   }
   // One copy per buffer of the first pass, whatever number of threads this
   // region is granted (a runtime may grant fewer than it was asked for).

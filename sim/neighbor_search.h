@@ -39,6 +39,7 @@ struct NeighborLists {
   const Index* begin(std::size_t i) const { return index.data() + offset[i]; }
   const Index* end(std::size_t i) const { return index.data() + offset[i + 1]; }
   std::size_t total() const { return index.size(); }
+  std::size_t heap_bytes() const { return vslsph::heap_bytes(offset) + vslsph::heap_bytes(index); }
 };
 
 /// The growing output of one thread's list pass: entries [0, size) of data.
@@ -49,7 +50,7 @@ struct ListBuffer {
   std::vector<Index> data;
   std::size_t size = 0;
   Index* room(std::size_t extra) {
-    if (data.size() < size + extra) data.resize(std::max(2 * data.size(), size + extra));
+    if (data.size() < size + extra) resize_with_slack(data, size + extra);
     return data.data() + size;
   }
 };
@@ -68,6 +69,8 @@ class CellGrid {
   Real max_radius() const { return max_h_; }
   /// sorted()[k] is the particle stored at sorted position k.
   const std::vector<Index>& sorted() const { return sorted_; }
+  /// Bytes of the cell table, the sorted copies and the scratch of build.
+  std::size_t heap_bytes() const;
 
   /// Calls visit(j, x - x_j, |x - x_j|^2) for every point j with
   /// |x - x_j| < max(r, h_j) + margin.
@@ -126,6 +129,9 @@ class NeighborSearch {
   /// |x_a - x_b| < max(h_a, h_b), in their order.
   void filter(const NeighborLists& candidates, const VecArray<D>& xa, const std::vector<Real>& ha,
               const VecArray<D>& xb, const std::vector<Real>& hb, NeighborLists* out);
+
+  /// Bytes of the per-thread buffers kept from one build to the next.
+  std::size_t heap_bytes() const;
 
  private:
   std::vector<ListBuffer> thread_buffers_;

@@ -306,6 +306,7 @@ FrameStats Simulation<D>::frame_stats(int frame, const FrameAccumulator& acc) co
   s.ns_s = acc.neighbor_search_s;
   s.solver_iterations = acc.steps ? double(acc.iterations) / double(acc.steps) : 0;
   s.particles = long(f.size());
+  s.heap_bytes = double(memory_use().total());
   s.removed = removed_;
   s.iteration_cap_hits = acc.cap_hits;
   s.step_retries = acc.retries;
@@ -350,6 +351,37 @@ FrameStats Simulation<D>::frame_stats(int frame, const FrameAccumulator& acc) co
   s.h_max = h_max;
   s.kinetic_energy = ke;
   return s;
+}
+
+namespace {
+
+template <int D>
+std::size_t fluid_heap_bytes(const FluidParticles<D>& f) {
+  std::size_t bytes = heap_bytes(f.x) + heap_bytes(f.v) + heap_bytes(f.a) + heap_bytes(f.mass) + heap_bytes(f.h) +
+                      heap_bytes(f.h0) + heap_bytes(f.rho) + heap_bytes(f.p) + heap_bytes(f.id) + heap_bytes(f.carried);
+  for (const auto& c : f.carried) bytes += heap_bytes(c.values);
+  return bytes;
+}
+
+}  // namespace
+
+template <int D>
+MemoryUse Simulation<D>::memory_use() const {
+  const World<D>& w = world_;
+  MemoryUse m;
+  m.particles = fluid_heap_bytes(w.fluid) + fluid_heap_bytes(state_before_) + heap_bytes(x_before_) +
+                heap_bytes(w.scratch);
+  m.boundary = heap_bytes(w.boundary.x) + heap_bytes(w.boundary.h) + heap_bytes(w.boundary.volume) +
+               w.boundary_grid.heap_bytes();
+  m.neighbor_lists = w.fluid_neighbors.heap_bytes() + w.boundary_neighbors.heap_bytes();
+  m.candidate_lists = w.candidates.fluid.heap_bytes() + w.candidates.boundary.heap_bytes() +
+                      heap_bytes(w.candidates.x_ref) + heap_bytes(w.candidates.h_ref);
+  m.pair_factors = heap_bytes(w.fluid_grad_factor) + heap_bytes(w.boundary_grad_factor) +
+                   heap_bytes(w.boundary_gradient);
+  m.search = w.fluid_grid.heap_bytes() + w.search.heap_bytes();
+  m.solver = solver_->heap_bytes();
+  for (const auto& e : w.effects) m.effects += e->heap_bytes();
+  return m;
 }
 
 template <int D>

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "sim/emitters/emitter.h"
+#include "sim/memory_use.h"
 #include "sim/mesh/obstacle_set.h"
 #include "sim/progress.h"
 #include "sim/solver.h"
@@ -48,6 +49,7 @@ struct FrameStats {
   long step_retries = 0;                            ///< steps retried at half the length after a cap hit
   std::vector<double> effect_s;                     ///< wall time per effect (world.effects order), s
   double potential_energy = 0;                      ///< J (J/m in 2D): sum m (-g).(x - domain min)
+  double heap_bytes = 0;                            ///< the simulation's heap at the frame's end (memory_use)
 };
 
 /// Where the wall time of Simulation::step went, accumulated over the
@@ -89,6 +91,8 @@ class Simulation {
   long wall_corrections() const { return wall_corrections_; }
   /// Wall time of the steps so far, by stage.
   const StepTimes& step_times() const { return step_times_; }
+  /// Heap bytes held now, by part.
+  MemoryUse memory_use() const;
   /// Called at the end of every step() with the world and the step's dt (s):
   /// the simulate stage samples its probes here (sim/probes/probes.h).
   void set_step_observer(std::function<void(const World<D>&, Real)> observer) { observer_ = std::move(observer); }

@@ -74,6 +74,8 @@ class Solver {
   /// Other solver state kept across steps (counters), for exact checkpoints.
   virtual void save_state(std::ostream& out) const {}
   virtual void load_state(std::istream& in) {}
+  /// Heap bytes of the solver's own per-step arrays (Simulation::memory_use).
+  virtual std::size_t heap_bytes() const { return 0; }
 };
 
 /// Creates the solver a scene names, reading and checking its parameters

@@ -76,11 +76,11 @@ void compute_density(World<D>& w) {
   const BoundaryParticles<D>& b = w.boundary;
   const Kernel<D>& kernel = w.kernel;
   const std::ptrdiff_t n = std::ptrdiff_t(f.size());
-  w.fluid_grad_factor.resize(w.fluid_neighbors.total());
-  w.boundary_grad_factor.resize(w.boundary_neighbors.total());
+  resize_with_slack(w.fluid_grad_factor, w.fluid_neighbors.total());
+  resize_with_slack(w.boundary_grad_factor, w.boundary_neighbors.total());
   w.boundary_gradient.resize(f.size());
-  Real* const fluid_factor = w.fluid_grad_factor.data();
-  Real* const boundary_factor = w.boundary_grad_factor.data();
+  PairFactor* const fluid_factor = w.fluid_grad_factor.data();
+  PairFactor* const boundary_factor = w.boundary_grad_factor.data();
 #pragma omp parallel for schedule(static)
   for (std::ptrdiff_t i = 0; i < n; ++i) {
     const Real hi = f.h[i];

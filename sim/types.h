@@ -22,6 +22,23 @@ using VecArray = std::vector<Vec<D>>;
 
 using Index = std::uint32_t;
 
+/// Heap bytes a vector keeps (its capacity, not its size): what it holds
+/// resident after its largest use, for the memory accounts (Simulation::memory_use).
+template <typename T, typename Allocator>
+std::size_t heap_bytes(const std::vector<T, Allocator>& values) {
+  return values.capacity() * sizeof(T);
+}
+
+/// Resizes values to n; when that must grow the capacity, to n plus an eighth,
+/// not to twice the old size as std::vector's own growth does. For the arrays
+/// sized by the neighbour count, which creep up by a few per cent in a splash:
+/// doubling would keep up to half of a large array unused.
+template <typename T, typename Allocator>
+void resize_with_slack(std::vector<T, Allocator>& values, std::size_t n) {
+  if (n > values.capacity()) values.reserve(n + n / 8);
+  values.resize(n);
+}
+
 /// pi, spelled once.
 inline constexpr Real kPi = Real(3.14159265358979323846);
 

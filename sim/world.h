@@ -17,6 +17,14 @@ namespace vslsph {
 template <int D>
 struct World;
 
+/// The storage type of the per-pair kernel factors (World::fluid_grad_factor,
+/// the grad-h terms): single precision. They are the largest arrays of a step
+/// (about 28 entries per particle in 3D, up to three arrays), and float halves
+/// them (issue 14). Every sum that reads them is accumulated in Real, and a
+/// pair's factor is one rounded value read from both ends, so f_ij = -f_ji
+/// still holds exactly; the relative error of a factor is 6e-8.
+using PairFactor = float;
+
 /// A non-pressure force named by the scene (viscosity, surface tension, ...).
 /// Only effects the scene names exist: absent effects cost nothing.
 template <int D>
@@ -32,6 +40,8 @@ class Effect {
   virtual void add_acceleration(World<D>& world) = 0;
   /// A step-size limit of the effect's own (s); infinity if none.
   virtual Real max_dt(const World<D>& world) const { return std::numeric_limits<Real>::infinity(); }
+  /// Heap bytes of the effect's own per-step arrays (Simulation::memory_use).
+  virtual std::size_t heap_bytes() const { return 0; }
 };
 
 template <int D>
@@ -59,7 +69,7 @@ struct World {
   /// fluid_neighbors.index (boundary_neighbors.index): gradW_ij = F (x_i - x_j).
   /// compute_density fills them for the current positions and h, so that the
   /// force loops of a step need neither a square root nor a kernel evaluation.
-  std::vector<Real> fluid_grad_factor, boundary_grad_factor;
+  std::vector<PairFactor> fluid_grad_factor, boundary_grad_factor;
   /// sum_b V_b gradW_ib per fluid particle (1/m), the Akinci boundary gradient
   /// (Akinci et al. 2012) that every pressure solver reads through
   /// boundary_volume_gradient: compute_density fills it once per step, for the

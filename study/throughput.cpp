@@ -104,6 +104,7 @@ ThroughputRun run_one(const RunSpec& spec) {
   r.iterations_mean = r.steps > 0 ? double(iterations) / double(r.steps) : 0;
   r.neighbors_mean = r.steps > 0 ? entries / double(r.steps) : 0;
   r.resident_bytes = std::max(0.0, proc_status_bytes("VmHWM") - resident_before);
+  r.heap = sim.memory_use();
   return r;
 }
 
@@ -151,7 +152,17 @@ nlohmann::json run_json(const ThroughputRun& r) {
           {"iterations_mean", r.iterations_mean},
           {"neighbors_mean", r.neighbors_mean},
           {"resident_bytes", r.resident_bytes},
-          {"bytes_per_particle", r.bytes_per_particle()}};
+          {"bytes_per_particle", r.bytes_per_particle()},
+          {"heap_bytes",
+           {{"total", r.heap.total()},
+            {"particles", r.heap.particles},
+            {"boundary", r.heap.boundary},
+            {"neighbor_lists", r.heap.neighbor_lists},
+            {"candidate_lists", r.heap.candidate_lists},
+            {"pair_factors", r.heap.pair_factors},
+            {"search", r.heap.search},
+            {"solver", r.heap.solver},
+            {"effects", r.heap.effects}}}};
 }
 
 void write_summary(const ThroughputOptions& o, ThroughputSummary* s, const std::string& machine,
@@ -199,6 +210,16 @@ void write_summary(const ThroughputOptions& o, ThroughputSummary* s, const std::
                       r.steps > 0 ? 1e3 * r.ns_s / double(r.steps) : 0, r.ns_share(), 1e-6 * r.particle_steps_per_s(),
                       r.wall_s_per_simulated_s(), r.iterations_mean, r.neighbors_mean, 1e-6 * r.resident_bytes,
                       r.bytes_per_particle());
+  md += "\nWhere the bytes are: the simulation's own heap accounts at the end of each run (Simulation::memory_use), "
+        "bytes per fluid particle.\n\n| run | heap | fluid state | boundary | exact lists | candidate lists | "
+        "pair factors | search | solver | effects |\n|---|---|---|---|---|---|---|---|---|---|\n";
+  for (const ThroughputRun& r : s->runs) {
+    const double n = r.fluid_particles > 0 ? double(r.fluid_particles) : 1;
+    const MemoryUse& m = r.heap;
+    md += fmt::format("| {} | {:.0f} | {:.0f} | {:.0f} | {:.0f} | {:.0f} | {:.0f} | {:.0f} | {:.0f} | {:.0f} |\n", r.name,
+                      m.total() / n, m.particles / n, m.boundary / n, m.neighbor_lists / n, m.candidate_lists / n,
+                      m.pair_factors / n, m.search / n, m.solver / n, m.effects / n);
+  }
   s->markdown_path = (fs::path(o.out_dir) / "summary.md").string();
   write_file_atomically(s->markdown_path, [&](std::ostream& out) { out << md; });
 }

@@ -23,6 +23,8 @@
 #include <string>
 #include <vector>
 
+#include "sim/memory_use.h"
+
 namespace vslsph::study {
 
 struct ThroughputOptions {
@@ -46,6 +48,7 @@ struct ThroughputRun {
   double iterations_mean = 0;  ///< pressure-solver iterations per step
   double neighbors_mean = 0;   ///< fluid + boundary list entries per fluid particle, mean over steps
   double resident_bytes = 0;   ///< peak resident set during the run minus before it was built
+  MemoryUse heap;              ///< the simulation's own accounts at the end of the run, by part
 
   double ms_per_step() const { return steps > 0 ? 1e3 * wall_s / double(steps) : 0; }
   double ns_share() const { return wall_s > 0 ? ns_s / wall_s : 0; }

@@ -55,6 +55,7 @@ class SurfaceTensionAkinci2013 final : public Effect<D> {
 
   /// The normals n_i of the last add_acceleration (dimensionless, Eq. 5).
   const VecArray<D>& normals() const { return normals_; }
+  std::size_t heap_bytes() const override { return vslsph::heap_bytes(normals_); }
 
  private:
   Real gamma_, beta_;

@@ -63,8 +63,8 @@ void ViscosityWeiler2018<D>::add_acceleration(World<D>& w) {
   // Pair coefficients 2 (D + 2) nu m_j / rho_ij F_ij / (r^2 + eps) of this step.
   const Real eps = Real(0.01) * w.spacing() * w.spacing();
   const Real c = Real(2 * (D + 2));
-  fluid_coef_.resize(w.fluid_neighbors.total());
-  boundary_coef_.resize(nu_boundary_ > 0 ? w.boundary_neighbors.total() : 0);
+  resize_with_slack(fluid_coef_, w.fluid_neighbors.total());
+  resize_with_slack(boundary_coef_, nu_boundary_ > 0 ? w.boundary_neighbors.total() : 0);
   for (VecArray<D>* v : {&rhs_, &dv_, &r_, &z_, &p_, &q_, &inv_diag_}) v->resize(n);
   const std::ptrdiff_t sn = std::ptrdiff_t(n);
 #pragma omp parallel for schedule(static)

@@ -54,6 +54,11 @@ class ViscosityWeiler2018 final : public Effect<D> {
   Real last_residual() const { return last_residual_; }
   /// CG iterations summed over every solve so far.
   long total_iterations() const { return total_iterations_; }
+  std::size_t heap_bytes() const override {
+    std::size_t bytes = vslsph::heap_bytes(fluid_coef_) + vslsph::heap_bytes(boundary_coef_);
+    for (const VecArray<D>* v : {&rhs_, &dv_, &r_, &z_, &p_, &q_, &inv_diag_}) bytes += vslsph::heap_bytes(*v);
+    return bytes;
+  }
 
  private:
   /// out = A u = u - dt L u over the pair coefficients of this step.

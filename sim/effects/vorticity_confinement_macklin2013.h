@@ -30,6 +30,7 @@ class VorticityConfinementMacklin2013 final : public Effect<D> {
   const char* key() const override { return "vorticity"; }
   /// Uses the kernel gradient factors of the step's compute_density.
   void add_acceleration(World<D>& world) override;
+  std::size_t heap_bytes() const override { return vslsph::heap_bytes(omega_) + vslsph::heap_bytes(magnitude_); }
 
  private:
   Real epsilon_;

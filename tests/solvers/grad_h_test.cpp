@@ -43,7 +43,7 @@ TEST(GradH, GatherDensityEqualsAveragedAtUniformH) {
   update_neighbors(w);
   compute_density(w);
   const std::vector<Real> averaged = w.fluid.rho;
-  const std::vector<Real> factor = w.fluid_grad_factor;
+  const std::vector<PairFactor> factor = w.fluid_grad_factor;
   GradHTerms terms;
   terms.dh_drho.assign(w.fluid.size(), 0);
   compute_gather_density(w, &terms);

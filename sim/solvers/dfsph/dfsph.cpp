@@ -140,7 +140,7 @@ StepReport Dfsph<D>::step(World<D>& w, Real dt_limit_s) {
   kappa_.resize(n);
   source_.resize(n);
   neighbor_count_.resize(n);
-  grad_.resize(w.fluid_neighbors.total());
+  resize_with_slack(grad_, w.fluid_neighbors.total());
   StepReport report;
   if (n == 0) {
     report.dt_s = std::min(w.time.dt_max_s, dt_limit_s);

@@ -57,6 +57,11 @@ class Dfsph final : public Solver<D> {
   Real last_density_error() const { return last_density_error_; }
   int last_density_iterations() const { return last_density_iterations_; }
   int last_divergence_iterations() const { return last_divergence_iterations_; }
+  std::size_t heap_bytes() const override {
+    return vslsph::heap_bytes(v_) + vslsph::heap_bytes(grad_) + vslsph::heap_bytes(alpha_) +
+           vslsph::heap_bytes(kappa_) + vslsph::heap_bytes(source_) + vslsph::heap_bytes(total_) +
+           vslsph::heap_bytes(neighbor_count_);
+  }
 
  private:
   /// One solve (density or divergence). Returns the iteration count.

@@ -42,6 +42,11 @@ class Iisph final : public Solver<D> {
   StepReport step(World<D>& world, Real dt_limit_s) override;
   const IterationControl& control() const { return control_; }
   Real last_error() const { return last_error_; }
+  std::size_t heap_bytes() const override {
+    return vslsph::heap_bytes(v_adv_) + vslsph::heap_bytes(d_ii_) + vslsph::heap_bytes(s_) +
+           vslsph::heap_bytes(rho_adv_) + vslsph::heap_bytes(a_ii_) + vslsph::heap_bytes(p_next_) +
+           vslsph::heap_bytes(rho_pred_);
+  }
 
  private:
   IterationControl control_;

@@ -40,6 +40,10 @@ class Pcisph final : public Solver<D> {
   const IterationControl& control() const { return control_; }
   /// Mean compression error of the last iteration's predicted densities.
   Real last_error() const { return last_error_; }
+  std::size_t heap_bytes() const override {
+    return vslsph::heap_bytes(x_pred_) + vslsph::heap_bytes(v_pred_) + vslsph::heap_bytes(a_pressure_) +
+           vslsph::heap_bytes(rho_pred_);
+  }
 
  private:
   IterationControl control_;

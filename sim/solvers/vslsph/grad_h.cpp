@@ -38,18 +38,18 @@ void compute_gather_density(World<D>& w, GradHTerms* t) {
   const std::ptrdiff_t n = std::ptrdiff_t(f.size());
   const std::size_t pairs = w.fluid_neighbors.total();
   const std::size_t wall_pairs = w.boundary_neighbors.total();
-  w.fluid_grad_factor.resize(pairs);
-  w.boundary_grad_factor.resize(wall_pairs);
-  t->own_factor.resize(pairs);
-  t->other_factor.resize(pairs);
-  t->boundary_factor.resize(wall_pairs);
+  resize_with_slack(w.fluid_grad_factor, pairs);
+  resize_with_slack(w.boundary_grad_factor, wall_pairs);
+  resize_with_slack(t->own_factor, pairs);
+  resize_with_slack(t->other_factor, pairs);
+  resize_with_slack(t->boundary_factor, wall_pairs);
   t->omega.resize(f.size());
   w.boundary_gradient.resize(f.size());
-  Real* const averaged = w.fluid_grad_factor.data();
-  Real* const averaged_wall = w.boundary_grad_factor.data();
-  Real* const own = t->own_factor.data();
-  Real* const other = t->other_factor.data();
-  Real* const own_wall = t->boundary_factor.data();
+  PairFactor* const averaged = w.fluid_grad_factor.data();
+  PairFactor* const averaged_wall = w.boundary_grad_factor.data();
+  PairFactor* const own = t->own_factor.data();
+  PairFactor* const other = t->other_factor.data();
+  PairFactor* const own_wall = t->boundary_factor.data();
 #pragma omp parallel for schedule(static)
   for (std::ptrdiff_t i = 0; i < n; ++i) {
     const Real hi = f.h[i];
@@ -91,9 +91,9 @@ void add_grad_h_pressure_acceleration(World<D>& w, GradHTerms* terms) {
   GradHTerms& t = *terms;
   FluidParticles<D>& f = w.fluid;
   const std::ptrdiff_t n = std::ptrdiff_t(f.size());
-  const Real* own = t.own_factor.data();
-  const Real* other = t.other_factor.data();
-  const Real* own_wall = t.boundary_factor.data();
+  const PairFactor* own = t.own_factor.data();
+  const PairFactor* other = t.other_factor.data();
+  const PairFactor* own_wall = t.boundary_factor.data();
   std::vector<Real>& coefficient = t.coefficient;
   coefficient.resize(f.size());
 #pragma omp parallel for schedule(static)
@@ -123,8 +123,8 @@ template <int D>
 void predict_gather_density(const World<D>& w, const GradHTerms& t, Real dt, Real* rho_h) {
   const FluidParticles<D>& f = w.fluid;
   const std::ptrdiff_t n = std::ptrdiff_t(f.size());
-  const Real* own = t.own_factor.data();
-  const Real* own_wall = t.boundary_factor.data();
+  const PairFactor* own = t.own_factor.data();
+  const PairFactor* own_wall = t.boundary_factor.data();
 #pragma omp parallel for schedule(static)
   for (std::ptrdiff_t i = 0; i < n; ++i) {
     const Vec<D> vi = f.v[i] + dt * f.a[i];

@@ -37,10 +37,15 @@ namespace vslsph {
 struct GradHTerms {
   std::vector<Real> dh_drho;        ///< slope of the h update per fluid particle, m^(D+1)/kg (0 if clamped)
   std::vector<Real> omega;          ///< Omega_i, dimensionless
-  std::vector<Real> own_factor;     ///< per fluid pair entry: (dW(r, h_i)/dr) / r, 1/m^(D+2)
-  std::vector<Real> other_factor;   ///< per fluid pair entry: (dW(r, h_j)/dr) / r
-  std::vector<Real> boundary_factor;  ///< per boundary pair entry: (dW(r, h_i)/dr) / r
+  std::vector<PairFactor> own_factor;     ///< per fluid pair entry: (dW(r, h_i)/dr) / r, 1/m^(D+2)
+  std::vector<PairFactor> other_factor;   ///< per fluid pair entry: (dW(r, h_j)/dr) / r
+  std::vector<PairFactor> boundary_factor;  ///< per boundary pair entry: (dW(r, h_i)/dr) / r
   std::vector<Real> coefficient;    ///< P_i / (Omega_i rho_i^2) of the force pass, m^(D+2)/(kg s^2)
+
+  std::size_t heap_bytes() const {
+    return vslsph::heap_bytes(dh_drho) + vslsph::heap_bytes(omega) + vslsph::heap_bytes(own_factor) +
+           vslsph::heap_bytes(other_factor) + vslsph::heap_bytes(boundary_factor) + vslsph::heap_bytes(coefficient);
+  }
 };
 
 /// Lower bound of Omega_i (see the header comment).

@@ -33,7 +33,7 @@ void add_eq17_pressure_acceleration(World<D>& w) {
   const std::ptrdiff_t n = std::ptrdiff_t(f.size());
   std::vector<Real>& volume = w.scratch;
   volume.resize(f.size());
-  const Real* fluid_factor = w.fluid_grad_factor.data();
+  const PairFactor* fluid_factor = w.fluid_grad_factor.data();
 #pragma omp parallel for schedule(static)
   for (std::ptrdiff_t i = 0; i < n; ++i) volume[i] = f.mass[i] / f.rho[i];
 #pragma omp parallel for schedule(static)
@@ -135,7 +135,7 @@ void Vslsph<D>::predict_density(World<D>& w, Real dt) {
   const std::ptrdiff_t n = std::ptrdiff_t(f.size());
   Real* rho_h = f.carried_values(f.carry(kPredictedDensity, kNoValue)).data();
   // Positions have not moved since compute_density: its gradient factors hold.
-  const Real* fluid_factor = w.fluid_grad_factor.data();
+  const PairFactor* fluid_factor = w.fluid_grad_factor.data();
 #pragma omp parallel for schedule(static)
   for (std::ptrdiff_t i = 0; i < n; ++i) {
     const Vec<D> vi = f.v[i] + dt * f.a[i];

@@ -105,6 +105,9 @@ class Vslsph final : public Solver<D> {
   HUpdateRule rule() const { return rule_; }
   const HBounds& bounds() const { return bounds_; }
   const HClampStats& clamp_stats() const { return stats_; }
+  std::size_t heap_bytes() const override {
+    return grad_h_.heap_bytes() + vslsph::heap_bytes(boundary_term_) + density_.heap_bytes();
+  }
 
  private:
   EquationOfState eos_;

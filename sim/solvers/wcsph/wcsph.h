@@ -87,6 +87,7 @@ class Wcsph final : public Solver<D> {
   const char* name() const override { return "wcsph"; }
   StepReport step(World<D>& world, Real dt_limit_s) override;
   const EquationOfState& eos() const { return eos_; }
+  std::size_t heap_bytes() const override { return vslsph::heap_bytes(boundary_term_) + density_.heap_bytes(); }
 
  private:
   EquationOfState eos_;
