@@ -34,7 +34,9 @@ Command add_check_command(CLI::App& app) {
             fmt::print("particle radius: {:g} m, spacing {:g} m, support radius h0 {:g} m\n",
                        scene.particle_radius, s.spacing_m, s.support_m);
             fmt::print("time: {:g} s at {:g} fps = {} frames\n", scene.time.end_s, scene.time.fps, s.frames);
-            fmt::print("estimated memory: {:.1f} MB\n", s.memory_bytes / 1e6);
+            fmt::print("estimated memory: {:.1f} MB of simulation heap (particles, neighbour lists, grids, solver "
+                       "arrays: {:.0f} B per fluid particle; the program and its libraries come on top)\n",
+                       s.memory_bytes / 1e6, s.fluid_particles > 0 ? s.memory_bytes / double(s.fluid_particles) : 0.0);
             return int(kOk);
           }};
 }

@@ -126,33 +126,86 @@ std::size_t CellGrid<D>::heap_bytes() const {
 template <int D>
 std::size_t NeighborSearch<D>::heap_bytes() const {
   std::size_t bytes = vslsph::heap_bytes(thread_buffers_);
-  for (const ListBuffer& b : thread_buffers_) bytes += vslsph::heap_bytes(b.data);
+  for (const ListBuffer& b : thread_buffers_) bytes += vslsph::heap_bytes(b.own);
   return bytes;
 }
 
 namespace {
 
 // Builds CSR lists in one parallel pass: each thread appends the neighbours of
-// a contiguous range of particles to its own buffer (append(i, buffer)), then
-// the buffers are copied into place. Deterministic for a fixed thread count.
-// `outputs` lists are filled at once; buffers holds `outputs` per thread.
+// a contiguous range of particles (append(i, buffer)) to its slice of the
+// output's own index array, sized by the last build's count for that range
+// plus an eighth; then the slices are closed up. A list with no last build to
+// guess from (the first of a run) is counted first, in one more pass. A thread
+// that outgrows its slice (a sudden jump in the count) spills into its
+// buffer's own vector, and the output is then assembled by copying.
+// Deterministic for a fixed thread count. The kOutputs lists are filled at
+// once; buffers holds kOutputs per thread.
 template <std::size_t kOutputs, typename Append>
 void build_lists(std::size_t n, std::vector<ListBuffer>* buffers, NeighborLists* const (&outs)[kOutputs],
                  Append&& append) {
-  for (NeighborLists* out : outs) out->offset.assign(n + 1, 0);
+  // Room past a slice's guess: a row scan asks for all of its candidates at once.
+  constexpr std::size_t kSliceMargin = 4096;
   const int max_threads = omp_get_max_threads();
   if (buffers->size() < kOutputs * std::size_t(max_threads)) buffers->resize(kOutputs * std::size_t(max_threads));
+  // slice[o * (threads + 1) + t]: where thread t's slice of output o starts;
+  // counted[t * kOutputs + o]: thread t's entries of output o, when counted first.
+  std::vector<std::size_t> slice(kOutputs * (std::size_t(max_threads) + 1));
+  std::vector<std::size_t> counted(kOutputs * std::size_t(max_threads));
+  bool count_first = false;
+  for (NeighborLists* out : outs) count_first = count_first || out->index.empty();
   int used_threads = 1;
 #pragma omp parallel
   {
     const int t = omp_get_thread_num();
     const int nt = omp_get_num_threads();
-#pragma omp single nowait
-    used_threads = nt;
+    const std::size_t stride = std::size_t(nt) + 1;
     const std::size_t begin = n * std::size_t(t) / std::size_t(nt);
     const std::size_t end = n * std::size_t(t + 1) / std::size_t(nt);
     ListBuffer* const buf = buffers->data() + kOutputs * std::size_t(t);
-    for (std::size_t o = 0; o < kOutputs; ++o) buf[o].size = 0;
+    if (count_first) {
+      // Each point's entries in a scratch region the size of one point's scan.
+      std::size_t* const c = counted.data() + kOutputs * std::size_t(t);
+      for (std::size_t o = 0; o < kOutputs; ++o) buf[o].start(nullptr, 0);
+      for (std::size_t i = begin; i < end; ++i) {
+        for (std::size_t o = 0; o < kOutputs; ++o) buf[o].size = 0;
+        append(i, buf);
+        for (std::size_t o = 0; o < kOutputs; ++o) c[o] += buf[o].size;
+      }
+      for (std::size_t o = 0; o < kOutputs; ++o) buf[o].own = std::vector<Index>();
+#pragma omp barrier
+    }
+#pragma omp single
+    {
+      used_threads = nt;
+      for (std::size_t o = 0; o < kOutputs; ++o) {
+        NeighborLists& out = *outs[o];
+        const bool same_points = out.offset.size() == n + 1 && out.offset[n] == out.index.size();
+        const std::size_t last_total = out.index.size();
+        std::size_t* const s = slice.data() + o * stride;
+        s[0] = 0;
+        for (std::size_t k = 0; k < std::size_t(nt); ++k) {
+          const std::size_t b = n * k / std::size_t(nt), e = n * (k + 1) / std::size_t(nt);
+          if (count_first) {
+            s[k + 1] = s[k] + counted[kOutputs * k + o] + kSliceMargin;
+            continue;
+          }
+          const std::size_t guess = same_points ? std::size_t(out.offset[e] - out.offset[b])
+                                    : n > 0     ? last_total * (e - b) / n
+                                                : 0;
+          s[k + 1] = s[k] + guess + guess / 8 + kSliceMargin;
+        }
+        // (Cleared first when it must grow: the old entries need no copy.)
+        if (s[nt] > out.index.capacity()) out.index.clear();
+        resize_with_slack(out.index, s[nt]);
+        out.offset.resize(n + 1);
+        out.offset[0] = 0;
+      }
+    }
+    for (std::size_t o = 0; o < kOutputs; ++o) {
+      const std::size_t* const s = slice.data() + o * stride;
+      buf[o].start(outs[o]->index.data() + s[t], s[t + 1] - s[t]);
+    }
     for (std::size_t i = begin; i < end; ++i) {
       std::size_t before[kOutputs];
       for (std::size_t o = 0; o < kOutputs; ++o) before[o] = buf[o].size;
@@ -160,20 +213,32 @@ void build_lists(std::size_t n, std::vector<ListBuffer>* buffers, NeighborLists*
       for (std::size_t o = 0; o < kOutputs; ++o) outs[o]->offset[i + 1] = Index(buf[o].size - before[o]);
     }
   }
-  for (NeighborLists* out : outs) {
-    for (std::size_t i = 0; i < n; ++i) out->offset[i + 1] += out->offset[i];
-    resize_with_slack(out->index, out->offset[n]);
-  }
-  // One copy per buffer of the first pass, whatever number of threads this
-  // region is granted (a runtime may grant fewer than it was asked for).
-  const std::ptrdiff_t parts = std::ptrdiff_t(kOutputs) * used_threads;
-#pragma omp parallel for schedule(static)
-  for (std::ptrdiff_t p = 0; p < parts; ++p) {
-    const std::size_t t = std::size_t(p) / kOutputs, o = std::size_t(p) % kOutputs;
-    const std::size_t begin = n * t / std::size_t(used_threads);
-    const ListBuffer& buf = (*buffers)[std::size_t(p)];
-    std::copy(buf.data.begin(), buf.data.begin() + std::ptrdiff_t(buf.size),
-              outs[o]->index.begin() + outs[o]->offset[begin]);
+  for (std::size_t o = 0; o < kOutputs; ++o) {
+    NeighborLists& out = *outs[o];
+    for (std::size_t i = 0; i < n; ++i) out.offset[i + 1] += out.offset[i];
+    const std::size_t total = out.offset[n];
+    ListBuffer* const buf = buffers->data() + o;  // thread t's: buf[kOutputs * t]
+    bool spilled = false;
+    for (int t = 0; t < used_threads; ++t) spilled = spilled || buf[kOutputs * std::size_t(t)].spilled;
+    if (!spilled) {
+      // Close up the slices, in thread order: each moves left, past the end of
+      // the one before, so no slice overwrites one not yet moved.
+      for (int t = 1; t < used_threads; ++t) {
+        const ListBuffer& b = buf[kOutputs * std::size_t(t)];
+        const std::size_t to = out.offset[n * std::size_t(t) / std::size_t(used_threads)];
+        std::copy(b.base, b.base + b.size, out.index.begin() + std::ptrdiff_t(to));
+      }
+      out.index.resize(total);
+      continue;
+    }
+    std::vector<Index> joined(total);
+    for (int t = 0; t < used_threads; ++t) {
+      ListBuffer& b = buf[kOutputs * std::size_t(t)];
+      const std::size_t to = out.offset[n * std::size_t(t) / std::size_t(used_threads)];
+      std::copy(b.base, b.base + b.size, joined.begin() + std::ptrdiff_t(to));
+      b.own = std::vector<Index>();
+    }
+    out.index.swap(joined);
   }
 }
 

@@ -42,16 +42,39 @@ struct NeighborLists {
   std::size_t heap_bytes() const { return vslsph::heap_bytes(offset) + vslsph::heap_bytes(index); }
 };
 
-/// The growing output of one thread's list pass: entries [0, size) of data.
-/// room(extra) makes space for `extra` more entries without writing them, so
-/// a scan can store every candidate and advance `size` only past the accepted
-/// ones (no branch per candidate, no per-entry capacity check).
+/// The growing output of one thread's list pass: entries [0, size) of a
+/// region. The region is first a slice of the output lists' own storage
+/// (start()), sized by a guess from the last build, so that the lists are
+/// written in place with no second copy kept (issue 14: the kept per-thread
+/// buffers were a quarter of the heap); past the slice's end it moves to the
+/// buffer's own vector (spilled), freed after the build. room(extra) makes
+/// space for `extra` more entries without writing them, so a scan can store
+/// every candidate and advance `size` only past the accepted ones (no branch
+/// per candidate, no per-entry capacity check).
 struct ListBuffer {
-  std::vector<Index> data;
+  Index* base = nullptr;        ///< the region: a slice of the lists, or own.data() once spilled
+  std::size_t capacity = 0;     ///< entries the region holds
   std::size_t size = 0;
+  bool spilled = false;
+  std::vector<Index> own;       ///< the region once spilled
+
+  void start(Index* slice, std::size_t slice_capacity) {
+    base = slice;
+    capacity = slice_capacity;
+    size = 0;
+    spilled = false;
+  }
   Index* room(std::size_t extra) {
-    if (data.size() < size + extra) resize_with_slack(data, size + extra);
-    return data.data() + size;
+    if (size + extra > capacity) spill(size + extra);
+    return base + size;
+  }
+  /// Moves the region into own, with room for at least `needed` entries.
+  void spill(std::size_t needed) {
+    if (!spilled) own.assign(base, base + size);
+    resize_with_slack(own, std::max(needed, 2 * size));
+    base = own.data();
+    capacity = own.size();
+    spilled = true;
   }
 };
 
@@ -130,7 +153,8 @@ class NeighborSearch {
   void filter(const NeighborLists& candidates, const VecArray<D>& xa, const std::vector<Real>& ha,
               const VecArray<D>& xb, const std::vector<Real>& hb, NeighborLists* out);
 
-  /// Bytes of the per-thread buffers kept from one build to the next.
+  /// Bytes of the per-thread buffers (nothing between builds but their headers:
+  /// a spilled region is freed at the end of its build).
   std::size_t heap_bytes() const;
 
  private:

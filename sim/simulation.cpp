@@ -560,6 +560,39 @@ int Simulation<D>::load_checkpoint(std::istream& in) {
   return frame;
 }
 
+namespace {
+
+// The heap Simulation::memory_use will count, part by part, per particle. List
+// entries per fluid particle: the rest-state count, pi (h/dx)^2 or
+// 4/3 pi (h/dx)^3, boundary neighbours included (the 3D dam break at rest
+// measures 28 of the 33 this gives: its free surface and corners have fewer).
+// Every array sized by that count keeps an eighth of slack (resize_with_slack).
+double estimate_heap_bytes(const Scene& scene, const std::string& solver, double fluid, double boundary) {
+  const double vec = double(scene.dimension) * sizeof(Real);  // one Vec<D>
+  const double real = sizeof(Real), index = sizeof(Index), factor = sizeof(PairFactor);
+  const double ratio = scene.support() / scene.spacing();
+  const double entries = scene.dimension == 2 ? kPi * ratio * ratio : 4.0 / 3.0 * kPi * ratio * ratio * ratio;
+  const double listed = 1.125 * entries;
+  // Candidates per exact entry with the skin of update_neighbors (0.15 h):
+  // about (1.15)^D, and the pairs whose reach is the larger h; 1.95 measured in 3D.
+  const double candidates = scene.dimension == 2 ? 1.5 : 1.95;
+  const double state = 3 * vec + 5 * real + index + 2 * real;  // x v a, mass h h0 rho p, id, carried values
+  const bool iterative = solver == "dfsph" || solver == "iisph" || solver == "pcisph";
+  double per_fluid = state + (iterative ? state : 0);          // the copy a retry restarts from
+  per_fluid += listed * index + 2 * index;                     // exact lists, fluid and boundary
+  per_fluid += candidates * listed * index + 2 * index + vec + real;  // candidates, their x and h
+  per_fluid += listed * factor + vec;                          // pair factors, boundary gradient
+  per_fluid += 5 * index + 2 * vec + 3 * real;                 // grid: sort, cells, sorted x, h, max h
+  if (solver == "vslsph") per_fluid += 2 * listed * factor + 3 * real;  // grad-h factors, Omega, slope
+  else if (solver == "dfsph") per_fluid += listed * vec + 2 * vec + 4 * real + index;
+  else if (solver == "iisph") per_fluid += 3 * vec + 4 * real;
+  else if (solver == "pcisph") per_fluid += 3 * vec + real;
+  const double per_boundary = vec + 2 * real + 5 * index + 2 * vec + 3 * real;  // x h V, and its grid
+  return fluid * per_fluid + boundary * per_boundary;
+}
+
+}  // namespace
+
 SceneSummary summarize_scene(const Scene& scene, const std::string& solver_override) {
   SceneSummary s;
   s.fluid_particles = count_fluid_particles(scene);
@@ -578,14 +611,7 @@ SceneSummary summarize_scene(const Scene& scene, const std::string& solver_overr
     s.solver = make_solver<3>(scene, solver_override)->name();
     for (const auto& e : make_effects<3>(scene)) s.effects.push_back(e->name());
   }
-  // State: 3 vectors + 6 scalars + id per fluid particle; neighbours: the
-  // rest-state count (pi (h/dx)^2 or 4/3 pi (h/dx)^3) of 4-byte indices,
-  // doubled for growth; grids and sort copies about 2 more vectors.
-  const double d = scene.dimension;
-  const double ratio = scene.support() / scene.spacing();
-  const double nb = scene.dimension == 2 ? kPi * ratio * ratio : 4.0 / 3.0 * kPi * ratio * ratio * ratio;
-  const double per_fluid = (5 * d + 6) * sizeof(Real) + 4 + 2 * nb * 4 + 24;
-  s.memory_bytes = double(s.fluid_particles) * per_fluid + double(s.boundary_particles) * ((d + 2) * 8 + 8);
+  s.memory_bytes = estimate_heap_bytes(scene, s.solver, double(s.fluid_particles), double(s.boundary_particles));
   return s;
 }
 

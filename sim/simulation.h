@@ -140,7 +140,7 @@ struct SceneSummary {
   std::string solver;
   std::vector<std::string> effects;
   double support_m = 0, spacing_m = 0;
-  double memory_bytes = 0;  ///< estimated peak state + neighbour lists
+  double memory_bytes = 0;  ///< estimated heap of the run, as Simulation::memory_use counts it
 };
 
 /// Validates everything the simulation will build (solver and effect

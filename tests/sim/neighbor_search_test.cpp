@@ -231,5 +231,29 @@ TEST(NeighborSearch, CandidateListsStayExactUnderMotion) {
   EXPECT_LT(w.neighbor_rebuilds, 40u) << "most steps should only filter";
 }
 
+// The lists are written into their own storage, in slices guessed from the
+// last build: one search and one output reused across builds whose counts jump
+// up (a slice overflows: the spill path), fall, and whose point count changes
+// must give the brute-force sets every time, and keep no buffer between builds.
+TEST(NeighborSearch, ReusedListsStayExactWhenCountsJump) {
+  NeighborSearch<3> search;
+  NeighborLists fast, exact, slow;
+  const struct { std::size_t n; double h_lo, h_hi; } builds[] = {
+      {3000, 0.08, 0.15}, {3000, 0.08, 0.15}, {3000, 0.15, 0.3}, {3000, 0.06, 0.1}, {1200, 0.1, 0.2}, {4000, 0.08, 0.15}};
+  unsigned seed = 50;
+  for (const auto& b : builds) {
+    VecArray<3> x;
+    std::vector<Real> h;
+    random_cloud<3>(b.n, b.h_lo, b.h_hi, seed++, &x, &h);
+    CellGrid<3> grid;
+    grid.build(x, h);
+    search.find_with_exact(x, h, grid, h, true, 0.01, &fast, &exact);
+    find_neighbors_brute_force<3>(x, h, x, h, true, &slow);
+    expect_same_sets(exact, slow);
+    EXPECT_GT(fast.total(), exact.total());
+    EXPECT_LE(search.heap_bytes(), 1024u) << "a spilled buffer must be freed after its build";
+  }
+}
+
 }  // namespace
 }  // namespace vslsph
