@@ -46,7 +46,7 @@ void Dfsph<D>::compute_source(World<D>& w, Real dt, bool divergence, Real scale)
   const std::ptrdiff_t sn = std::ptrdiff_t(f.size());
   const Index* const offset = w.fluid_neighbors.offset.data();
   const Index* const index = w.fluid_neighbors.index.data();
-  const Vec<D>* const grad = grad_.data();
+  const Eigen::Matrix<PairFactor, D, 1>* const grad = grad_.data();
   const Vec<D>* const v = v_.data();
 #pragma omp parallel for schedule(static)
   for (std::ptrdiff_t i = 0; i < sn; ++i) {
@@ -57,7 +57,7 @@ void Dfsph<D>::compute_source(World<D>& w, Real dt, bool divergence, Real scale)
     }
     const Vec<D> vi = v[i];
     Real drho = 0;
-    for (Index e = offset[i]; e < offset[i + 1]; ++e) drho += (vi - v[index[e]]).dot(grad[e]);
+    for (Index e = offset[i]; e < offset[i + 1]; ++e) drho += (vi - v[index[e]]).dot(grad[e].template cast<Real>());
     drho += rho0 * vi.dot(boundary_volume_gradient(w, std::size_t(i)));
     if (divergence) source_[i] = std::max(drho, Real(0)) * dt / rho0;
     else source_[i] = std::max(f.rho[i] + dt * drho - rho0, Real(0)) / rho0;
@@ -86,7 +86,7 @@ int Dfsph<D>::solve(World<D>& w, Real dt, bool divergence) {
   // Velocity correction for k_i = kappa_i / rho_i (m^(2+D) / (kg s^2)).
   const Index* const offset = w.fluid_neighbors.offset.data();
   const Index* const index = w.fluid_neighbors.index.data();
-  const Vec<D>* const grad = grad_.data();
+  const Eigen::Matrix<PairFactor, D, 1>* const grad = grad_.data();
   // With `accumulate`, total[i] += k[i] in the same pass.
   std::vector<Real>& total = total_;  // kappa / rho, summed over the warm start and the iterations
   auto correct = [&](const std::vector<Real>& k, bool accumulate) {
@@ -95,7 +95,7 @@ int Dfsph<D>::solve(World<D>& w, Real dt, bool divergence) {
     for (std::ptrdiff_t i = 0; i < sn; ++i) {
       const Real ki = kk[i];
       Vec<D> dv = Vec<D>::Zero();
-      for (Index e = offset[i]; e < offset[i + 1]; ++e) dv -= (ki + kk[index[e]]) * grad[e];
+      for (Index e = offset[i]; e < offset[i + 1]; ++e) dv -= (ki + kk[index[e]]) * grad[e].template cast<Real>();
       dv -= (rho0 * ki) * boundary_volume_gradient(w, std::size_t(i));
       v_[i] += dt * dv;
       if (accumulate) total[i] += ki;
@@ -156,9 +156,11 @@ StepReport Dfsph<D>::step(World<D>& w, Real dt_limit_s) {
     Real sum_sq = 0;
     for (const Index* jt = w.fluid_neighbors.begin(i); jt != w.fluid_neighbors.end(i); ++jt) {
       const Vec<D> g = f.mass[*jt] * fluid_pair_gradient(w, std::size_t(i), jt);
-      grad_[std::size_t(jt - w.fluid_neighbors.index.data())] = g;
-      sum += g;
-      sum_sq += g.squaredNorm();
+      // alpha from the stored (rounded) gradients, as the iterations see them.
+      const Vec<D> stored = (grad_[std::size_t(jt - w.fluid_neighbors.index.data())] = g.template cast<PairFactor>())
+                                .template cast<Real>();
+      sum += stored;
+      sum_sq += stored.squaredNorm();
     }
     sum += rho0 * boundary_volume_gradient(w, std::size_t(i));
     const Real denom = sum.squaredNorm() + sum_sq;
