@@ -18,7 +18,7 @@ Command add_bench_command(CLI::App& app) {
   sub->add_option("--time", o->window_s, "Simulated time of the 131k runs, s (default: 0.6, impact included)");
   sub->add_option("--dfsph-time", o->dfsph_window_s, "Simulated time of the 59k DFSPH run, s (default: 0.5)");
   sub->add_option("--scaling-steps", o->scaling_steps, "Steps timed at 131k and at 1 M (default: 20)");
-  sub->add_flag("--no-1m", *no_million, "Skip the 1 M particle run (about 2 GB resident)");
+  sub->add_flag("--no-1m", *no_million, "Skip the 1 M particle run (about 1.2 GB resident)");
   return {sub, [o, threads, no_million] {
             set_threads(*threads);
             o->million = !*no_million;
