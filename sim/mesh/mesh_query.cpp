@@ -5,6 +5,18 @@
 #include <limits>
 
 namespace vslsph {
+namespace {
+
+// Grid index of a coordinate given in cells, clamped to [0, hi] before the
+// conversion: a float-to-integer cast out of range (or of NaN) is undefined,
+// and a mesh of absurd proportions (a scale like [1e300, 1e-300, 1e-300]) or
+// a query point far from a tiny grid reaches it. Truncation is floor here, q > 0.
+long cell_index(Real q, long hi) {
+  if (!(q > 0)) return 0;
+  return q < Real(hi) ? long(q) : hi;
+}
+
+}  // namespace
 
 Vec3 closest_point_on_triangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
   const Vec3 ab = b - a, ac = c - a, ap = p - a;
@@ -47,8 +59,8 @@ void MeshQuery::build_grid2(Grid2* g, int axis) {
   if (!(g->cell > 0)) g->cell = 1;
   g->origin_u = lower_[g->u] - g->cell;
   g->origin_v = lower_[g->v] - g->cell;
-  g->nu = long(eu / g->cell) + 3;
-  g->nv = long(ev / g->cell) + 3;
+  g->nu = cell_index(eu / g->cell, 2048) + 3;  // at most 2048 by the choice of cell
+  g->nv = cell_index(ev / g->cell, 2048) + 3;
   std::vector<Index> count(std::size_t(g->nu * g->nv) + 1, 0);
   auto cell_range = [&](const std::array<Index, 3>& t, long* u0, long* u1, long* v0, long* v1) {
     Real lu = std::numeric_limits<Real>::max(), hu = -lu, lv = lu, hv = -lu;
@@ -59,10 +71,10 @@ void MeshQuery::build_grid2(Grid2* g, int axis) {
       lv = std::min(lv, p[g->v]);
       hv = std::max(hv, p[g->v]);
     }
-    *u0 = std::clamp(long((lu - perturb_ - g->origin_u) / g->cell), 0L, g->nu - 1);
-    *u1 = std::clamp(long((hu + perturb_ - g->origin_u) / g->cell), 0L, g->nu - 1);
-    *v0 = std::clamp(long((lv - perturb_ - g->origin_v) / g->cell), 0L, g->nv - 1);
-    *v1 = std::clamp(long((hv + perturb_ - g->origin_v) / g->cell), 0L, g->nv - 1);
+    *u0 = cell_index((lu - perturb_ - g->origin_u) / g->cell, g->nu - 1);
+    *u1 = cell_index((hu + perturb_ - g->origin_u) / g->cell, g->nu - 1);
+    *v0 = cell_index((lv - perturb_ - g->origin_v) / g->cell, g->nv - 1);
+    *v1 = cell_index((hv + perturb_ - g->origin_v) / g->cell, g->nv - 1);
   };
   for (const auto& t : mesh_->triangles) {
     long u0, u1, v0, v1;
@@ -89,7 +101,7 @@ void MeshQuery::build_grid3() {
   // 1/256 of the largest extent.
   cell3_ = std::max(std::sqrt(std::max(mesh_->area(), Real(1e-24)) / n), ext.maxCoeff() / 256);
   origin3_ = lower_ - Vec3::Constant(cell3_);
-  for (int d = 0; d < 3; ++d) dims3_[d] = long(ext[d] / cell3_) + 3;
+  for (int d = 0; d < 3; ++d) dims3_[d] = cell_index(ext[d] / cell3_, 256) + 3;  // at most 256 by the choice of cell
   std::vector<Index> count(std::size_t(dims3_.prod()) + 1, 0);
   auto range = [&](const std::array<Index, 3>& t, Eigen::Matrix<long, 3, 1>* lo, Eigen::Matrix<long, 3, 1>* hi) {
     Vec3 a = mesh_->vertices[t[0]], b = a;
@@ -98,8 +110,8 @@ void MeshQuery::build_grid3() {
       b = b.cwiseMax(mesh_->vertices[k]);
     }
     for (int d = 0; d < 3; ++d) {
-      (*lo)[d] = std::clamp(long((a[d] - origin3_[d]) / cell3_), 0L, dims3_[d] - 1);
-      (*hi)[d] = std::clamp(long((b[d] - origin3_[d]) / cell3_), 0L, dims3_[d] - 1);
+      (*lo)[d] = cell_index((a[d] - origin3_[d]) / cell3_, dims3_[d] - 1);
+      (*hi)[d] = cell_index((b[d] - origin3_[d]) / cell3_, dims3_[d] - 1);
     }
   };
   auto each_cell = [&](const std::array<Index, 3>& t, auto&& f) {
@@ -123,9 +135,9 @@ bool MeshQuery::ray_parity(const Vec3& x, int axis) const {
   // Fixed transverse perturbation (see the header).
   const Real qu = x[g.u] + perturb_ * Real(0.5773502691896258);
   const Real qv = x[g.v] + perturb_ * Real(0.3141592653589793);
-  const long cu = long(std::floor((qu - g.origin_u) / g.cell));
-  const long cv = long(std::floor((qv - g.origin_v) / g.cell));
-  if (cu < 0 || cv < 0 || cu >= g.nu || cv >= g.nv) return false;
+  const Real fu = std::floor((qu - g.origin_u) / g.cell), fv = std::floor((qv - g.origin_v) / g.cell);
+  if (!(fu >= 0 && fv >= 0 && fu < Real(g.nu) && fv < Real(g.nv))) return false;  // before the cast: see cell_index
+  const long cu = long(fu), cv = long(fv);
   const std::size_t c = std::size_t(cv * g.nu + cu);
   bool odd = false;
   for (Index k = g.start[c]; k < g.start[c + 1]; ++k) {
@@ -159,8 +171,8 @@ bool MeshQuery::closest_point(const Vec3& x, Real max_distance, Vec3* out, std::
     const Real a = (x[d] - max_distance - origin3_[d]) / cell3_;
     const Real b = (x[d] + max_distance - origin3_[d]) / cell3_;
     if (b < 0 || a >= Real(dims3_[d])) return false;
-    lo[d] = std::max(0L, long(a));
-    hi[d] = std::min(dims3_[d] - 1, long(b));
+    lo[d] = cell_index(a, dims3_[d] - 1);
+    hi[d] = cell_index(b, dims3_[d] - 1);
   }
   Real best = max_distance * max_distance;
   bool found = false;
@@ -189,8 +201,8 @@ bool MeshQuery::segment_hit(const Vec3& a, const Vec3& b, Real* t_out, Vec3* nor
   if ((hi.array() < lower_.array()).any() || (lo.array() > upper_.array()).any()) return false;
   Eigen::Matrix<long, 3, 1> c0, c1;
   for (int d = 0; d < 3; ++d) {
-    c0[d] = std::clamp(long((lo[d] - origin3_[d]) / cell3_), 0L, dims3_[d] - 1);
-    c1[d] = std::clamp(long((hi[d] - origin3_[d]) / cell3_), 0L, dims3_[d] - 1);
+    c0[d] = cell_index((lo[d] - origin3_[d]) / cell3_, dims3_[d] - 1);
+    c1[d] = cell_index((hi[d] - origin3_[d]) / cell3_, dims3_[d] - 1);
   }
   const Vec3 dir = b - a;
   Real best = std::numeric_limits<Real>::infinity();

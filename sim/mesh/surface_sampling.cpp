@@ -5,6 +5,7 @@
 #include <map>
 #include <numeric>
 #include <stdexcept>
+#include <string>
 #include <unordered_map>
 
 #include "sim/mesh/mesh_query.h"
@@ -112,7 +113,13 @@ SurfaceSamples sample_surface(const TriMesh& mesh, const SurfaceSamplingOptions&
   // Feature edges, each walked from one end in steps of s / 6.
   for (const auto& [a, b] : features) {
     const Vec3 pa = mesh.vertices[a], pb = mesh.vertices[b];
-    const long n = std::max(1L, long(std::ceil((pb - pa).norm() / (s / 6))));
+    // Scenes refuse such edges first (scene.cpp, check_limits); here the count is
+    // checked before the (otherwise undefined) conversion to long.
+    const Real steps = std::ceil((pb - pa).norm() / (s / 6));
+    if (!(steps <= Real(1e12)))
+      throw std::invalid_argument("sample_surface: a feature edge of " + std::to_string((pb - pa).norm()) +
+                                  " m would take more than 1e12 steps of spacing / 6");
+    const long n = std::max(1L, long(steps));
     for (long i = 0; i <= n; ++i) try_accept(pa + (pb - pa) * (Real(i) / Real(n)));
   }
   out.edge_points = pts.size() - out.corners;

@@ -110,6 +110,37 @@ TEST(SurfaceSampling, IsDeterministic) {
   EXPECT_EQ(sample_surface(sphere, opt).points, sample_surface(sphere, opt).points);
 }
 
+// Meshes of absurd coordinates, as a malformed scene's transform makes them
+// (issue 16; each was an out-of-range float-to-long conversion, undefined
+// behaviour that UBSan reports and the ASan+UBSan run halts on; a plain build
+// happened to survive it).
+TEST(SurfaceSampling, MeshFarFromTheOriginKeepsItsCellIndicesDefined) {
+  MeshTransform far;
+  far.translation = Vec3::Constant(1e300);  // 1e300 / (1.5 * 0.012 m) cells from the origin
+  const TriMesh box = transformed(test::box_mesh(Vec3(0, 0, 0), Vec3(1, 1, 1)), far);
+  SurfaceSamplingOptions opt;
+  opt.spacing = 0.012;
+  const SurfaceSamples s = sample_surface(box, opt);
+  ASSERT_FALSE(s.points.empty());
+  for (const Vec3& p : s.points) EXPECT_EQ(p, Vec3::Constant(1e300)) << "the vertices collapse at 1e300 m";
+}
+
+TEST(MeshQuery, AbsurdAspectRatioKeepsItsGridIndicesDefined) {
+  MeshTransform thin;
+  thin.scale = Vec3(1e300, 1e-300, 1e-300);
+  const TriMesh box = transformed(test::box_mesh(Vec3(0, 0, 0), Vec3(1, 1, 1)), thin);
+  const MeshQuery q(box);
+  const Vec3 corner(1e300, 1e-300, 1e-300);
+  Vec3 on;
+  ASSERT_TRUE(q.closest_point(corner, 1, &on));
+  EXPECT_EQ(on[0], 1e300) << "on the face x = 1e300 m";  // y and z: within 1e-300 m, squares underflow
+  EXPECT_LE(std::abs(on[1] - corner[1]), 1e-300);
+  EXPECT_LE(std::abs(on[2] - corner[2]), 1e-300);
+  EXPECT_FALSE(q.closest_point(Vec3(-1e300, 0, 0), 1, &on)) << "a point 1e300 m away is not within 1 m";
+  EXPECT_FALSE(q.inside(Vec3(0, 1, 0)));
+  q.inside(Vec3(0.5e300, 0.5e-300, 0.5e-300));  // defined whatever it answers (the ray perturbation is 1e293 m)
+}
+
 TEST(MeshQuery, InsideOutsideOfASphere) {
   const TriMesh sphere = test::icosphere(4, 1.0);
   const MeshQuery q(sphere);
