@@ -1,5 +1,6 @@
 #include "sim/scene.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -95,6 +96,21 @@ double lattice_nodes(const BoxDesc& box, Real spacing) {
   return n;
 }
 
+// Edges longer than two spacings, summed per triangle (a shared edge counts
+// twice): an upper bound of the sharp and open edges that the boundary sampler
+// walks in steps of s / 6, keeping a sample about every 0.78 s. A long, thin
+// mesh (a scale like [1e12, 1e-12, 1e-12]) has almost no area but edges of
+// 1e11 m, which the area estimate below misses (the walk ran for hours).
+double long_edge_length(const TriMesh& mesh, double spacing) {
+  double length = 0;
+  for (const auto& t : mesh.triangles)
+    for (int k = 0; k < 3; ++k) {
+      const double l = double((mesh.vertices[t[(k + 1) % 3]] - mesh.vertices[t[k]]).norm());
+      if (!(l <= 2 * spacing)) length += l;  // a NaN length makes the sum NaN: refused
+    }
+  return length;
+}
+
 void check_limits(const Scene& scene) {
   const double s = scene.spacing(), dim = scene.dimension;
   const double frames = double(scene.time.end_s) * double(scene.time.fps);
@@ -150,6 +166,18 @@ void check_limits(const Scene& scene) {
                        "the mesh's surface of " + fmt_number(double(o.mesh.mesh->area())) + " m^2 would take about " +
                            fmt_number(samples) + " boundary particles, more than 50 times the scene's " +
                            fmt_number(fluid) + " fluid particles (plus 1e6); is its scale right? (it spans " +
+                           fmt_number(double((o.mesh.mesh->upper() - o.mesh.mesh->lower()).norm())) + " m)");
+  }
+  for (const ObstacleDesc& o : scene.obstacles) {
+    const double length = long_edge_length(*o.mesh.mesh, s);
+    const double samples = length / s;
+    const double budget = std::min(kMaxParticles, 50 * fluid + 1e6);
+    if (!(samples <= budget))
+      throw InputError(scene.file, o.mesh.field,
+                       "the mesh's edges longer than two particle spacings total " + fmt_number(length) +
+                           " m, which the boundary sampler would walk into about " + fmt_number(samples) +
+                           " boundary particles; expected at most " + fmt_number(budget) +
+                           " (50 times the fluid particles plus 1e6, at most 32-bit ids); is its scale right? (it spans " +
                            fmt_number(double((o.mesh.mesh->upper() - o.mesh.mesh->lower()).norm())) + " m)");
   }
   if (!(fluid + walls <= kMaxParticles))

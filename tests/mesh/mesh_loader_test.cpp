@@ -218,6 +218,28 @@ TEST(MeshLoader, TwoDimensionalScenesRejectObstacles) {
   }
 }
 
+// A long, thin scale keeps the area small (the first limit passes) while the
+// edges run 2e12 m: the boundary sampler walked them in steps of s / 6 and
+// `vslsph check` ran for hours (issue 16, found beside the UBSan run of SceneCorpus).
+TEST(MeshLoader, LongThinScaleIsRefusedBeforeTheSamplerWalksItsEdges) {
+  const auto dir = temp_folder();
+  write_text(dir / "box.obj", kObj);
+  const std::string head = R"({"dimension": 3, "particle_radius": 0.05,
+    "domain": {"min": [-5, -5, -5], "max": [5, 5, 5]}, "fluid": [{"box": {"min": [-4, -4, -4], "max": [-3, -3, -3]}}],
+    "time": {"end": 0.1}, "obstacles": [{"mesh": "box.obj", "scale": )";
+  write_text(dir / "plain.json", head + "[1, 1, 1]}]}");
+  EXPECT_NO_THROW(load_scene((dir / "plain.json").string()));
+  write_text(dir / "thin.json", head + "[1e12, 1e-12, 1e-12]}]}");
+  try {
+    load_scene((dir / "thin.json").string());
+    FAIL() << "a 2e12 m long, 1e-12 m thin obstacle was accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.field(), "obstacles[0]");
+    EXPECT_NE(std::string(e.what()).find("edges longer than two particle spacings"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("is its scale right?"), std::string::npos) << e.what();
+  }
+}
+
 TEST(MeshLoader, UnknownObstacleKeyIsRejected) {
   const auto dir = temp_folder();
   write_text(dir / "box.obj", kObj);
