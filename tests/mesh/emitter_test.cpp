@@ -75,6 +75,26 @@ TEST(Emitter, RectangularNozzleBesideInitialFluid) {
   check_rate(sim, 0.1 * 0.06 / (0.02 * 0.02), 2.0, 0, 1e9, 0.2, initial);
 }
 
+// A stop far beyond the end ("never", as a user may write it) counts as no stop.
+// The layer count by the stop, 1e300 s * 1.5 m/s / 0.02 m, was converted to
+// uint64 unchecked: undefined (UBSan stopped SceneCorpus on pouring_tank.json's
+// stop -> 1e300); with AVX-512 the conversion saturated, without it x86-64 gives 0
+// and the emitter would have emitted nothing.
+TEST(Emitter, StopFarBeyondTheEndCountsAsNoStop) {
+  const std::string nozzle = R"({"position": [0.2, 0.5, 0.2], "direction": [0, -1, 0], "speed": 1.5, "radius": 0.1)";
+  const Scene open = parse_scene(emitter_scene(nozzle + "}"), "e.json");
+  const Emitter<3> reference(open.emitters.at(0), open.spacing());
+  for (const char* stop : {"1e18", "1e300"}) {
+    const Scene late = parse_scene(emitter_scene(nozzle + R"(, "stop": )" + stop + "}"), "e.json");
+    const Emitter<3> e(late.emitters.at(0), late.spacing());
+    for (Real t : {0.0, 0.01, 0.3}) {
+      EXPECT_EQ(e.layers_due(t), reference.layers_due(t)) << "stop " << stop << " s, t = " << t << " s";
+      EXPECT_EQ(e.particles_due(t), reference.particles_due(t)) << "stop " << stop << " s, t = " << t << " s";
+    }
+  }
+  EXPECT_EQ(reference.layers_due(0.3), std::uint64_t(std::floor(0.3 * 1.5 / 0.02 + 1e-9)) + 1);
+}
+
 TEST(Emitter, TwoDimensionalSegment) {
   const Scene scene = parse_scene(emitter_scene(R"({"position": [0.5, 0.8], "direction": [0, -1],
       "speed": 1, "radius": 0.05})", 2), "e.json");
