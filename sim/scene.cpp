@@ -100,7 +100,8 @@ double lattice_nodes(const BoxDesc& box, Real spacing) {
 // twice): an upper bound of the sharp and open edges that the boundary sampler
 // walks in steps of s / 6, keeping a sample about every 0.78 s. A long, thin
 // mesh (a scale like [1e12, 1e-12, 1e-12]) has almost no area but edges of
-// 1e11 m, which the area estimate below misses (the walk ran for hours).
+// 6e11 m, which the area estimate below misses (`vslsph check` of the tank so
+// scaled set out on about 1e14 steps).
 double long_edge_length(const TriMesh& mesh, double spacing) {
   double length = 0;
   for (const auto& t : mesh.triangles)
@@ -173,12 +174,13 @@ void check_limits(const Scene& scene) {
     const double samples = length / s;
     const double budget = std::min(kMaxParticles, 50 * fluid + 1e6);
     if (!(samples <= budget))
-      throw InputError(scene.file, o.mesh.field,
-                       "the mesh's edges longer than two particle spacings total " + fmt_number(length) +
-                           " m, which the boundary sampler would walk into about " + fmt_number(samples) +
-                           " boundary particles; expected at most " + fmt_number(budget) +
-                           " (50 times the fluid particles plus 1e6, at most 32-bit ids); is its scale right? (it spans " +
-                           fmt_number(double((o.mesh.mesh->upper() - o.mesh.mesh->lower()).norm())) + " m)");
+      throw InputError(
+          scene.file, o.mesh.field,
+          "the mesh's edges longer than two particle spacings total " + fmt_number(length) +
+              " m, which the boundary sampler would walk into about " + fmt_number(samples) +
+              " boundary particles; expected at most " + fmt_number(budget) +
+              " (50 times the fluid particles plus 1e6, at most 32-bit ids); is its scale right? (it spans " +
+              fmt_number(double((o.mesh.mesh->upper() - o.mesh.mesh->lower()).norm())) + " m)");
   }
   if (!(fluid + walls <= kMaxParticles))
     throw InputError(scene.file, "particle_radius",

@@ -83,12 +83,14 @@ std::uint64_t Emitter<D>::layers_due(Real t) const {
   // Layers k = 0, 1, ... with t_k = start + k dt <= t and t_k < stop.
   const Real tiny = Real(1e-9) * interval_s_;
   Real layers = std::floor((t - desc_.start_s + tiny) / interval_s_) + 1;
-  if (std::isfinite(desc_.stop_s)) layers = std::min(layers, std::ceil((desc_.stop_s - desc_.start_s - tiny) / interval_s_));
+  if (std::isfinite(desc_.stop_s))
+    layers = std::min(layers, std::ceil((desc_.stop_s - desc_.start_s - tiny) / interval_s_));
   // The minimum is taken in floating point, before the conversion: a stop far
   // beyond the end ("stop": 1e300) gives a count beyond uint64, whose conversion
   // is undefined (x86-64 without AVX-512 gives 0: no layer at all).
   if (!(layers > 0)) return 0;
-  return layers < Real(18446744073709551616.0) ? std::uint64_t(layers) : std::numeric_limits<std::uint64_t>::max();
+  return layers < Real(18446744073709551616.0) ? std::uint64_t(layers)
+                                               : std::numeric_limits<std::uint64_t>::max();
 }
 
 template <int D>

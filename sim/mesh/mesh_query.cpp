@@ -101,7 +101,8 @@ void MeshQuery::build_grid3() {
   // 1/256 of the largest extent.
   cell3_ = std::max(std::sqrt(std::max(mesh_->area(), Real(1e-24)) / n), ext.maxCoeff() / 256);
   origin3_ = lower_ - Vec3::Constant(cell3_);
-  for (int d = 0; d < 3; ++d) dims3_[d] = cell_index(ext[d] / cell3_, 256) + 3;  // at most 256 by the choice of cell
+  for (int d = 0; d < 3; ++d)
+    dims3_[d] = cell_index(ext[d] / cell3_, 256) + 3;  // at most 256 by the choice of cell
   std::vector<Index> count(std::size_t(dims3_.prod()) + 1, 0);
   auto range = [&](const std::array<Index, 3>& t, Eigen::Matrix<long, 3, 1>* lo, Eigen::Matrix<long, 3, 1>* hi) {
     Vec3 a = mesh_->vertices[t[0]], b = a;
@@ -136,7 +137,8 @@ bool MeshQuery::ray_parity(const Vec3& x, int axis) const {
   const Real qu = x[g.u] + perturb_ * Real(0.5773502691896258);
   const Real qv = x[g.v] + perturb_ * Real(0.3141592653589793);
   const Real fu = std::floor((qu - g.origin_u) / g.cell), fv = std::floor((qv - g.origin_v) / g.cell);
-  if (!(fu >= 0 && fv >= 0 && fu < Real(g.nu) && fv < Real(g.nv))) return false;  // before the cast: see cell_index
+  if (!(fu >= 0 && fv >= 0 && fu < Real(g.nu) && fv < Real(g.nv)))
+    return false;  // before the cast: see cell_index
   const long cu = long(fu), cv = long(fv);
   const std::size_t c = std::size_t(cv * g.nu + cu);
   bool odd = false;

@@ -81,7 +81,8 @@ TEST(Emitter, RectangularNozzleBesideInitialFluid) {
 // stop -> 1e300); with AVX-512 the conversion saturated, without it x86-64 gives 0
 // and the emitter would have emitted nothing.
 TEST(Emitter, StopFarBeyondTheEndCountsAsNoStop) {
-  const std::string nozzle = R"({"position": [0.2, 0.5, 0.2], "direction": [0, -1, 0], "speed": 1.5, "radius": 0.1)";
+  const std::string nozzle =
+      R"({"position": [0.2, 0.5, 0.2], "direction": [0, -1, 0], "speed": 1.5, "radius": 0.1)";
   const Scene open = parse_scene(emitter_scene(nozzle + "}"), "e.json");
   const Emitter<3> reference(open.emitters.at(0), open.spacing());
   for (const char* stop : {"1e18", "1e300"}) {

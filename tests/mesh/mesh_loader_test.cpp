@@ -219,8 +219,9 @@ TEST(MeshLoader, TwoDimensionalScenesRejectObstacles) {
 }
 
 // A long, thin scale keeps the area small (the first limit passes) while the
-// edges run 2e12 m: the boundary sampler walked them in steps of s / 6 and
-// `vslsph check` ran for hours (issue 16, found beside the UBSan run of SceneCorpus).
+// edges run 2e12 m, which the boundary sampler walks in steps of s / 6: on the
+// tank so scaled `vslsph check` set out on about 1e14 steps and was stopped
+// after 90 s (issue 16, found beside the UBSan run of SceneCorpus).
 TEST(MeshLoader, LongThinScaleIsRefusedBeforeTheSamplerWalksItsEdges) {
   const auto dir = temp_folder();
   write_text(dir / "box.obj", kObj);
@@ -235,7 +236,8 @@ TEST(MeshLoader, LongThinScaleIsRefusedBeforeTheSamplerWalksItsEdges) {
     FAIL() << "a 2e12 m long, 1e-12 m thin obstacle was accepted";
   } catch (const InputError& e) {
     EXPECT_EQ(e.field(), "obstacles[0]");
-    EXPECT_NE(std::string(e.what()).find("edges longer than two particle spacings"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("edges longer than two particle spacings"), std::string::npos)
+        << e.what();
     EXPECT_NE(std::string(e.what()).find("is its scale right?"), std::string::npos) << e.what();
   }
 }

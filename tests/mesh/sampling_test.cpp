@@ -138,7 +138,8 @@ TEST(MeshQuery, AbsurdAspectRatioKeepsItsGridIndicesDefined) {
   EXPECT_LE(std::abs(on[2] - corner[2]), 1e-300);
   EXPECT_FALSE(q.closest_point(Vec3(-1e300, 0, 0), 1, &on)) << "a point 1e300 m away is not within 1 m";
   EXPECT_FALSE(q.inside(Vec3(0, 1, 0)));
-  q.inside(Vec3(0.5e300, 0.5e-300, 0.5e-300));  // defined whatever it answers (the ray perturbation is 1e293 m)
+  q.inside(
+      Vec3(0.5e300, 0.5e-300, 0.5e-300));  // defined whatever it answers (the ray perturbation is 1e293 m)
 }
 
 TEST(MeshQuery, InsideOutsideOfASphere) {
