@@ -97,8 +97,9 @@ double lattice_nodes(const BoxDesc& box, Real spacing) {
 }
 
 // Edges longer than two spacings, summed per triangle (a shared edge counts
-// twice): an upper bound of the sharp and open edges that the boundary sampler
-// walks in steps of s / 6, keeping a sample about every 0.78 s. A long, thin
+// twice): an upper bound of the long sharp and open edges that the boundary
+// sampler walks in steps of s / 6, keeping a sample about every 0.78 s (a short
+// edge costs at most 13 steps and 4 samples). A long, thin
 // mesh (a scale like [1e12, 1e-12, 1e-12]) has almost no area but edges of
 // 6e11 m, which the area estimate below misses (`vslsph check` of the tank so
 // scaled set out on about 1e14 steps).
