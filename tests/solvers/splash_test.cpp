@@ -110,6 +110,62 @@ TEST(TensionLimit, BoundsTheNegativePressure) {
   EXPECT_DOUBLE_EQ(eos.pressure(500), -500.0);                 // a large one is cut at the limit
 }
 
+// A 2D column of height `height_m` at rest (domain 5 x 5 columns), and its EOS read from `solver_block`.
+EquationOfState eos_of_column(double height_m, const std::string& solver_block, const std::string& gravity = "[0, -9.81]") {
+  const std::string h = std::to_string(height_m), wd = std::to_string(5 * height_m);
+  const Scene scene = parse_scene(
+      R"({"dimension": 2, "particle_radius": )" + std::to_string(height_m / 20) + R"(, "gravity": )" + gravity +
+          R"(, "domain": {"min": [0, 0], "max": [)" + wd + ", " + wd + R"(]},
+          "fluid": [{"box": {"min": [0, 0], "max": [)" + h + ", " + h + R"(]}}], "time": {"end": 0.1}})",
+      "column.json");
+  const nlohmann::json block = nlohmann::json::parse(solver_block);
+  JsonObject params(block, "solver", "column.json");
+  return EquationOfState::read(params, scene, "linear");
+}
+
+TEST(TensionLimit, FractionIsOfRhoGHAndScalesWithTheScene) {
+  // rho0 U^2 / 2 with U = sqrt(2 g H): rho0 g H = 1000 x 9.81 x 0.2 = 1962 N/m for a 0.2 m column.
+  const EquationOfState small = eos_of_column(0.2, R"({"speed_of_sound": 20, "tension_limit": {"fraction": 0.5}})");
+  EXPECT_NEAR(small.tension_limit, 0.5 * 1000 * 9.81 * 0.2, 1e-9);
+  EXPECT_NEAR(small.pressure(500), -0.5 * 1000 * 9.81 * 0.2, 1e-9);  // the clamp uses it
+  // The same scene four times as large: four times the limit, where a Pa value stays put.
+  const EquationOfState large = eos_of_column(0.8, R"({"speed_of_sound": 40, "tension_limit": {"fraction": 0.5}})");
+  EXPECT_NEAR(large.tension_limit, 4 * small.tension_limit, 1e-9);
+  EXPECT_DOUBLE_EQ(eos_of_column(0.8, R"({"speed_of_sound": 40, "tension_limit": 981})").tension_limit, 981.0);
+  // Independent of the speed of sound (a numerical parameter), unlike a fraction of the stiffness.
+  EXPECT_DOUBLE_EQ(eos_of_column(0.2, R"({"speed_of_sound": 60, "tension_limit": {"fraction": 0.5}})").tension_limit,
+                   small.tension_limit);
+  EXPECT_DOUBLE_EQ(eos_of_column(0.2, R"({"tension_limit": {"fraction": 0}})").tension_limit, 0.0);
+}
+
+// The message names the field and what was expected.
+void expect_input_error(const std::string& solver_block, const std::string& field, const std::string& words,
+                        const std::string& gravity = "[0, -9.81]") {
+  try {
+    eos_of_column(0.2, solver_block, gravity);
+    ADD_FAILURE() << solver_block << " was accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.field(), field) << e.what();
+    EXPECT_NE(std::string(e.what()).find(words), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("column.json"), std::string::npos) << e.what();
+  }
+}
+
+TEST(TensionLimit, BadValuesAreErrorsNamingTheField) {
+  expect_input_error(R"({"tension_limit": -1})", "solver.tension_limit", ">= 0");
+  expect_input_error(R"({"tension_limit": "3000 Pa"})", "solver.tension_limit", "expected a number >= 0 (Pa) or");
+  expect_input_error(R"({"tension_limit": [0.5]})", "solver.tension_limit", "got an array");
+  expect_input_error(R"({"tension_limit": {}})", "solver.tension_limit.fraction", "missing");
+  expect_input_error(R"({"tension_limit": {"fraction": -0.5}})", "solver.tension_limit.fraction", ">= 0");
+  expect_input_error(R"({"tension_limit": {"fraction": "half"}})", "solver.tension_limit.fraction", "number");
+  expect_input_error(R"({"tension_limit": {"fraction": 0.5, "pa": 3000}})", "solver.tension_limit.pa", "unknown key");
+  // No gravity and nothing moving: no flow speed to take a fraction of.
+  expect_input_error(R"({"speed_of_sound": 20, "tension_limit": {"fraction": 0.5}})", "solver.tension_limit.fraction",
+                     "give tension_limit in Pa", "[0, 0]");
+  expect_input_error(R"({"clamp_negative_pressure": false, "tension_limit": {"fraction": 0.5}})",
+                     "solver.tension_limit", "needs \"clamp_negative_pressure\": true");
+}
+
 TEST(TensionLimit, NeedsTheClamp) {
   const std::string scene_text = R"({"dimension": 2, "particle_radius": 0.01,
       "domain": {"min": [0, 0], "max": [1, 1]}, "fluid": [{"box": {"min": [0, 0], "max": [0.2, 0.2]}}],

@@ -52,9 +52,10 @@ Real default_speed_of_sound(const Scene& scene) { return std::max(Real(10) * ref
 
 Real EquationOfState::pressure(Real rho) const {
   const Real ratio = rho / rest_density;
-  Real p = kind == Kind::kTait ? stiffness * (std::pow(ratio, exponent) - 1) : stiffness * (ratio - 1);
-  return clamp_negative ? std::max(p, Real(0) - tension_limit) : p;
+  return clamp(kind == Kind::kTait ? stiffness * (std::pow(ratio, exponent) - 1) : stiffness * (ratio - 1));
 }
+
+Real EquationOfState::clamp(Real p) const { return clamp_negative ? std::max(p, Real(0) - tension_limit) : p; }
 
 Real EquationOfState::density(Real p) const {
   if (kind == Kind::kTait) return rest_density * std::pow(std::max(p / stiffness + 1, Real(0)), 1 / exponent);
@@ -84,12 +85,42 @@ void adami_boundary_term(const World<D>& w, const EquationOfState& eos, std::vec
   term->assign(b.size(), Real(0));
   for (std::size_t k = 0; k < b.size(); ++k) {
     if (!(den[k] > 0)) continue;
-    Real p = num[k] / den[k];
-    if (eos.clamp_negative) p = std::max(p, Real(0) - eos.tension_limit);
+    // The same bound as the fluid's EOS: a wall pulls no harder than fluid would.
+    const Real p = eos.clamp(num[k] / den[k]);
     const Real rho = eos.density(p);
     (*term)[k] = rho > 0 ? p / (rho * rho) : Real(0);
   }
 }
+
+Real tension_pressure_scale(const Scene& scene) {
+  const Real u = reference_speed(scene);
+  return Real(0.5) * scene.rest_density * u * u;
+}
+
+namespace {
+
+// "tension_limit": a number in Pa, or {"fraction": f}, f times tension_pressure_scale.
+Real read_tension_limit(JsonObject& params, const Scene& scene) {
+  if (!params.has("tension_limit")) return 0;
+  const nlohmann::json& v = params.raw("tension_limit");
+  if (v.is_number()) return params.positive("tension_limit", 0, true);
+  if (!v.is_object())
+    params.fail("tension_limit", "expected a number >= 0 (Pa) or {\"fraction\": f} (f >= 0, of rho0 U^2 / 2), got " +
+                                     json_type_name(v));
+  JsonObject o = params.object("tension_limit");
+  if (!o.has("fraction"))
+    o.fail("fraction", "missing (expected a number >= 0: the limit as a fraction of rho0 U^2 / 2, U the scene's "
+                       "reference speed)");
+  const Real fraction = o.positive("fraction", 0, true);
+  o.finish();
+  const Real scale = tension_pressure_scale(scene);
+  if (fraction > 0 && !(scale > 0))
+    o.fail("fraction", "the scene has no flow speed to scale by (no gravity, no initial or inflow speed); "
+                       "give tension_limit in Pa");
+  return fraction * scale;
+}
+
+}  // namespace
 
 EquationOfState EquationOfState::read(JsonObject& params, const Scene& scene, const char* default_kind) {
   EquationOfState eos;
@@ -101,7 +132,7 @@ EquationOfState EquationOfState::read(JsonObject& params, const Scene& scene, co
     eos.exponent = 1;
   }
   eos.clamp_negative = params.boolean("clamp_negative_pressure", true);
-  eos.tension_limit = params.positive("tension_limit", 0, true);
+  eos.tension_limit = read_tension_limit(params, scene);
   if (!eos.clamp_negative && eos.tension_limit > 0)
     params.fail("tension_limit", "bounds the clamp; it needs \"clamp_negative_pressure\": true");
   if (params.has("stiffness") && params.has("speed_of_sound"))

@@ -12,7 +12,9 @@
 //   clamp_negative_pressure  true (default): p = max(p, -tension_limit), no tensile instability at the surface
 //   tension_limit    Pa, >= 0, default 0: the largest tension (negative pressure) the clamp lets
 //                    through: a bounded tension holds thin sheets together, where no clamp at all
-//                    pulls the summation density's under-dense free surface in (docs/solvers.md, "Splash")
+//                    pulls the summation density's under-dense free surface in (docs/solvers.md, "Splash");
+//                    or {"fraction": f}: f rho0 U^2 / 2 (tension_pressure_scale), the same pull relative
+//                    to the flow's own pressures whatever the scene's size
 //   boundary_pressure "akinci" (default) | "adami": the wall term (BoundaryPressure below)
 //   density          "summation" (default) | "continuity"; density_diffusion {"model", "delta"}
 //                    (sim/density_diffusion.h)
@@ -41,6 +43,9 @@ struct EquationOfState {
   Real tension_limit = 0;    ///< Pa: with clamp_negative, p >= -tension_limit
 
   Real pressure(Real rho) const;
+  /// The clamp on a pressure p (Pa): max(p, -tension_limit) with clamp_negative, else p.
+  /// The EOS and the Adami wall pressure both go through it.
+  Real clamp(Real p) const;
   /// The inverse, rho(p) in kg/m^D (p > -stiffness for Tait).
   Real density(Real p) const;
   /// Reads eos, speed_of_sound | stiffness, exponent, clamp_negative_pressure, tension_limit.
@@ -55,6 +60,11 @@ Real reference_speed(const Scene& scene);
 
 /// The default speed of sound of a scene, m/s: 10 reference_speed, at least 1 m/s.
 Real default_speed_of_sound(const Scene& scene);
+
+/// The pressure scale of {"tension_limit": {"fraction": f}}, Pa (2D: N/m): rho0 U^2 / 2, U =
+/// reference_speed; rho0 g H for a column of height H released from rest. It grows with the scene
+/// as its flow pressures do and does not depend on the speed of sound (docs/solvers.md, "Splash").
+Real tension_pressure_scale(const Scene& scene);
 
 /// Adds the symmetric pressure acceleration of pressures world.fluid.p to world.fluid.a.
 /// Uses the gradient factors of the last compute_density: positions must not have moved since.
