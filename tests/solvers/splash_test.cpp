@@ -159,6 +159,7 @@ TEST(TensionLimit, BadValuesAreErrorsNamingTheField) {
   expect_input_error(R"({"tension_limit": {"fraction": -0.5}})", "solver.tension_limit.fraction", ">= 0");
   expect_input_error(R"({"tension_limit": {"fraction": "half"}})", "solver.tension_limit.fraction", "number");
   expect_input_error(R"({"tension_limit": {"fraction": 0.5, "pa": 3000}})", "solver.tension_limit.pa", "unknown key");
+  expect_input_error(R"({"tension_limit": {"fraction": 1e308}})", "solver.tension_limit.fraction", "not a finite");
   // No gravity and nothing moving: no flow speed to take a fraction of.
   expect_input_error(R"({"speed_of_sound": 20, "tension_limit": {"fraction": 0.5}})", "solver.tension_limit.fraction",
                      "give tension_limit in Pa", "[0, 0]");

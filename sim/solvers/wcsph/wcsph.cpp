@@ -117,7 +117,9 @@ Real read_tension_limit(JsonObject& params, const Scene& scene) {
   if (fraction > 0 && !(scale > 0))
     o.fail("fraction", "the scene has no flow speed to scale by (no gravity, no initial or inflow speed); "
                        "give tension_limit in Pa");
-  return fraction * scale;
+  const Real limit = fraction * scale;
+  if (!std::isfinite(limit)) o.fail("fraction", "too large: fraction x rho0 U^2 / 2 is not a finite pressure");
+  return limit;
 }
 
 }  // namespace
