@@ -235,7 +235,9 @@ TEST(SceneCorpus, MutationsOfTheRealScenesAreRefusedClearly) {
         stage_refused += o.refused;
       }
       EXPECT_TRUE(o.problem.empty()) << path.filename() << ": " << m.label << ": " << o.problem;
-      if (m.must_refuse) EXPECT_TRUE(o.refused) << path.filename() << ": " << m.label << " was accepted";
+      if (m.must_refuse) {
+        EXPECT_TRUE(o.refused) << path.filename() << ": " << m.label << " was accepted";
+      }
     }
     std::printf("%s: %.1f s\n", path.filename().c_str(),
                 std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
