@@ -154,14 +154,15 @@ void build_lists(std::size_t n, std::vector<ListBuffer>* buffers, NeighborLists*
   std::vector<std::size_t> counted(kOutputs * std::size_t(max_threads));
   bool count_first = false;
   for (NeighborLists* out : outs) count_first = count_first || out->index.empty();
+  // The first point of thread k's range, of nt threads.
+  const auto range_begin = [n](std::size_t k, int nt) { return n * k / std::size_t(nt); };
   int used_threads = 1;
 #pragma omp parallel
   {
     const int t = omp_get_thread_num();
     const int nt = omp_get_num_threads();
     const std::size_t stride = std::size_t(nt) + 1;
-    const std::size_t begin = n * std::size_t(t) / std::size_t(nt);
-    const std::size_t end = n * std::size_t(t + 1) / std::size_t(nt);
+    const std::size_t begin = range_begin(std::size_t(t), nt), end = range_begin(std::size_t(t) + 1, nt);
     ListBuffer* const buf = buffers->data() + kOutputs * std::size_t(t);
     if (count_first) {
       // Each point's entries in a scratch region the size of one point's scan.
@@ -185,7 +186,7 @@ void build_lists(std::size_t n, std::vector<ListBuffer>* buffers, NeighborLists*
         std::size_t* const s = slice.data() + o * stride;
         s[0] = 0;
         for (std::size_t k = 0; k < std::size_t(nt); ++k) {
-          const std::size_t b = n * k / std::size_t(nt), e = n * (k + 1) / std::size_t(nt);
+          const std::size_t b = range_begin(k, nt), e = range_begin(k + 1, nt);
           if (count_first) {
             s[k + 1] = s[k] + counted[kOutputs * k + o] + kSliceMargin;
             continue;
@@ -225,7 +226,7 @@ void build_lists(std::size_t n, std::vector<ListBuffer>* buffers, NeighborLists*
       // the one before, so no slice overwrites one not yet moved.
       for (int t = 1; t < used_threads; ++t) {
         const ListBuffer& b = buf[kOutputs * std::size_t(t)];
-        const std::size_t to = out.offset[n * std::size_t(t) / std::size_t(used_threads)];
+        const std::size_t to = out.offset[range_begin(std::size_t(t), used_threads)];
         std::copy(b.base, b.base + b.size, out.index.begin() + std::ptrdiff_t(to));
       }
       out.index.resize(total);
@@ -234,7 +235,7 @@ void build_lists(std::size_t n, std::vector<ListBuffer>* buffers, NeighborLists*
     std::vector<Index> joined(total);
     for (int t = 0; t < used_threads; ++t) {
       ListBuffer& b = buf[kOutputs * std::size_t(t)];
-      const std::size_t to = out.offset[n * std::size_t(t) / std::size_t(used_threads)];
+      const std::size_t to = out.offset[range_begin(std::size_t(t), used_threads)];
       std::copy(b.base, b.base + b.size, joined.begin() + std::ptrdiff_t(to));
       b.own = std::vector<Index>();
     }

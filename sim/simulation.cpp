@@ -582,12 +582,13 @@ double estimate_heap_bytes(const Scene& scene, const std::string& solver, double
   per_fluid += listed * index + 2 * index;                     // exact lists, fluid and boundary
   per_fluid += candidates * listed * index + 2 * index + vec + real;  // candidates, their x and h
   per_fluid += listed * factor + vec;                          // pair factors, boundary gradient
-  per_fluid += 5 * index + 2 * vec + 3 * real;                 // grid: sort, cells, sorted x, h, max h
+  const double grid = 5 * index + 2 * vec + 3 * real;          // per point: sort, cells, sorted x, h, max h
+  per_fluid += grid;
   if (solver == "vslsph") per_fluid += 2 * listed * factor + 3 * real;  // grad-h factors, Omega, slope
   else if (solver == "dfsph") per_fluid += listed * double(scene.dimension) * factor + 2 * vec + 4 * real + index;
   else if (solver == "iisph") per_fluid += 3 * vec + 4 * real;
   else if (solver == "pcisph") per_fluid += 3 * vec + real;
-  const double per_boundary = vec + 2 * real + 5 * index + 2 * vec + 3 * real;  // x h V, and its grid
+  const double per_boundary = vec + 2 * real + grid;  // x h V, and its grid
   return fluid * per_fluid + boundary * per_boundary;
 }
 

@@ -24,6 +24,9 @@ struct World;
 /// pair's factor is one rounded value read from both ends, so f_ij = -f_ji
 /// still holds exactly; the relative error of a factor is 6e-8.
 using PairFactor = float;
+/// A per-pair vector stored at PairFactor's precision (DFSPH's m_j gradW_ij).
+template <int D>
+using PairVec = Eigen::Matrix<PairFactor, D, 1>;
 
 /// A non-pressure force named by the scene (viscosity, surface tension, ...).
 /// Only effects the scene names exist: absent effects cost nothing.

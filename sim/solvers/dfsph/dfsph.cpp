@@ -46,7 +46,7 @@ void Dfsph<D>::compute_source(World<D>& w, Real dt, bool divergence, Real scale)
   const std::ptrdiff_t sn = std::ptrdiff_t(f.size());
   const Index* const offset = w.fluid_neighbors.offset.data();
   const Index* const index = w.fluid_neighbors.index.data();
-  const Eigen::Matrix<PairFactor, D, 1>* const grad = grad_.data();
+  const PairVec<D>* const grad = grad_.data();
   const Vec<D>* const v = v_.data();
 #pragma omp parallel for schedule(static)
   for (std::ptrdiff_t i = 0; i < sn; ++i) {
@@ -86,7 +86,7 @@ int Dfsph<D>::solve(World<D>& w, Real dt, bool divergence) {
   // Velocity correction for k_i = kappa_i / rho_i (m^(2+D) / (kg s^2)).
   const Index* const offset = w.fluid_neighbors.offset.data();
   const Index* const index = w.fluid_neighbors.index.data();
-  const Eigen::Matrix<PairFactor, D, 1>* const grad = grad_.data();
+  const PairVec<D>* const grad = grad_.data();
   // With `accumulate`, total[i] += k[i] in the same pass.
   std::vector<Real>& total = total_;  // kappa / rho, summed over the warm start and the iterations
   auto correct = [&](const std::vector<Real>& k, bool accumulate) {

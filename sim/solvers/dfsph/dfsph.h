@@ -78,7 +78,7 @@ class Dfsph final : public Solver<D> {
   /// m_j gradW_ij per entry of world.fluid_neighbors (kg/m^(D+1)), filled with alpha once per step
   /// and read by every iteration of both solves; single precision, as the pair factors it is made
   /// from (PairFactor, sim/world.h): the largest array of a DFSPH step.
-  std::vector<Eigen::Matrix<PairFactor, D, 1>> grad_;
+  std::vector<PairVec<D>> grad_;
   std::vector<Real> alpha_, kappa_, source_, total_;
   std::vector<Index> neighbor_count_;
 };
