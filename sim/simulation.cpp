@@ -268,6 +268,7 @@ void Simulation<D>::advance_to(Real t_end_s, FrameAccumulator* acc, Progress* pr
   World<D>& w = world_;
   const auto start = std::chrono::steady_clock::now();
   const Real ns_before = w.neighbor_search_s;
+  const std::uint64_t rebuilds_before = w.neighbor_rebuilds;
   const std::vector<Real> effect_before = w.effect_s;
   // Relative tolerance so that frame times are hit exactly without a sliver step.
   const Real eps = Real(1e-12) * std::max(Real(1), t_end_s);
@@ -287,6 +288,7 @@ void Simulation<D>::advance_to(Real t_end_s, FrameAccumulator* acc, Progress* pr
   if (std::abs(w.time_s - t_end_s) <= eps) w.time_s = t_end_s;
   acc->wall_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   acc->neighbor_search_s += w.neighbor_search_s - ns_before;
+  acc->neighbor_rebuilds += long(w.neighbor_rebuilds - rebuilds_before);
   acc->effect_s.resize(w.effects.size(), 0.0);
   for (std::size_t k = 0; k < w.effects.size() && k < w.effect_s.size(); ++k)
     acc->effect_s[k] += w.effect_s[k] - (k < effect_before.size() ? effect_before[k] : Real(0));
@@ -304,6 +306,7 @@ FrameStats Simulation<D>::frame_stats(int frame, const FrameAccumulator& acc) co
   s.dt_max_s = acc.dt_max_s;
   s.wall_s = acc.wall_s;
   s.ns_s = acc.neighbor_search_s;
+  s.neighbor_rebuilds = acc.neighbor_rebuilds;
   s.solver_iterations = acc.steps ? double(acc.iterations) / double(acc.steps) : 0;
   s.particles = long(f.size());
   s.heap_bytes = double(memory_use().total());

@@ -24,6 +24,7 @@ struct FrameAccumulator {
   long steps = 0;
   double dt_sum_s = 0, dt_max_s = 0;
   double neighbor_search_s = 0;  ///< wall time in neighbour search, s
+  long neighbor_rebuilds = 0;    ///< grid searches (the other steps filtered their candidate lists)
   double wall_s = 0;             ///< wall time of the frame's steps, s
   long iterations = 0;           ///< pressure-solver iterations, summed
   long cap_hits = 0;             ///< step attempts whose density solve stopped at the iteration cap
@@ -50,6 +51,7 @@ struct FrameStats {
   std::vector<double> effect_s;                     ///< wall time per effect (world.effects order), s
   double potential_energy = 0;                      ///< J (J/m in 2D): sum m (-g).(x - domain min)
   double heap_bytes = 0;                            ///< the simulation's heap at the frame's end (memory_use)
+  long neighbor_rebuilds = 0;                       ///< steps whose neighbour lists came from a grid search
 };
 
 /// Where the wall time of Simulation::step went, accumulated over the

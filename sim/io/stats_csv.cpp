@@ -12,7 +12,7 @@ std::string stats_csv_header(const std::vector<std::string>& effect_keys) {
   std::string header = "frame,time,steps,dt_mean,dt_max,wall_s,ns_s,neighbors_mean,neighbors_min,neighbors_max,"
          "neighbors_var,density_err_mean,density_err_max,h_min,h_mean,h_max,particles,kinetic_energy,"
          "solver_iterations,removed,iteration_cap_hits,step_retries";
-  header += ",potential_energy,heap_bytes";
+  header += ",potential_energy,heap_bytes,ns_rebuilds";
   for (const std::string& key : effect_keys) header += ",effect_" + key + "_s";
   return header;
 }
@@ -24,7 +24,7 @@ std::string stats_csv_row(const FrameStats& s) {
                      s.neighbors_min, s.neighbors_max, s.neighbors_var, s.density_err_mean, s.density_err_max,
                      s.h_min, s.h_mean, s.h_max, s.particles, s.kinetic_energy, s.solver_iterations, s.removed,
                      s.iteration_cap_hits, s.step_retries);
-  row += fmt::format(",{:.9g},{:.0f}", s.potential_energy, s.heap_bytes);
+  row += fmt::format(",{:.9g},{:.0f},{}", s.potential_energy, s.heap_bytes, s.neighbor_rebuilds);
   for (double t : s.effect_s) row += fmt::format(",{:.6g}", t);
   return row;
 }
