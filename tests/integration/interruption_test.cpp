@@ -23,7 +23,9 @@ void expect_complete_frames(const fs::path& out) {
     char ckpt[64], vdb[64];
     std::snprintf(ckpt, sizeof ckpt, "checkpoint/state_%04d.bin", f);
     std::snprintf(vdb, sizeof vdb, "particles/particles_%04d.vdb", f);
-    if (fs::exists(out / ckpt)) EXPECT_TRUE(fs::exists(out / vdb)) << vdb;
+    if (fs::exists(out / ckpt)) {
+      EXPECT_TRUE(fs::exists(out / vdb)) << vdb;
+    }
   }
 }
 

@@ -43,7 +43,9 @@ TEST(PaperScenes, RunVslsphWithASpeedOfSoundForTheirFastestFlow) {
       EXPECT_GE(c, 10 * fastest_flow_m_s(s)) << file << ": fastest flow " << fastest_flow_m_s(s) << " m/s";
       EXPECT_LE(c, 15 * fastest_flow_m_s(s)) << file << ": needlessly stiff (small steps)";
     }
-    if (s.dimension == 3) EXPECT_NO_THROW(parse_render_settings(s)) << file;
+    if (s.dimension == 3) {
+      EXPECT_NO_THROW(parse_render_settings(s)) << file;
+    }
     ++checked;
   }
   EXPECT_EQ(checked, 8);
