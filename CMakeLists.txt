@@ -19,6 +19,10 @@ add_compile_options(-Wall -Wextra -Wpedantic -Wno-unused-parameter)
 # No FMA contraction: the (i, j) and (j, i) halves of a pair force must round
 # identically wherever the compiler inlines them (exact momentum conservation).
 add_compile_options(-ffp-contract=off)
+# sqrt without errno: nothing reads errno, and a sqrt that may set it is a call
+# the vectoriser cannot turn into a vector instruction (the pair loops need it).
+# Results are unchanged: sqrt is correctly rounded either way.
+add_compile_options(-fno-math-errno)
 if(CMAKE_BUILD_TYPE STREQUAL "Release")
   add_compile_options(-O3)
 endif()

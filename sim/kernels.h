@@ -14,6 +14,7 @@
 #include <cmath>
 #include <string_view>
 
+#include "sim/simd.h"
 #include "sim/types.h"
 
 namespace vslsph {
@@ -23,6 +24,13 @@ enum class KernelKind { kCubicSpline, kWendlandC2 };
 /// Parses "cubic_spline" or "wendland_c2"; returns false for anything else.
 bool parse_kernel_kind(std::string_view name, KernelKind* out);
 const char* kernel_kind_name(KernelKind kind);
+
+/// Constants of one support radius h, m: 1/h, the normalisation sigma_D / h^D
+/// and sigma_D / h^(D+1), so that loops over a particle's neighbours divide once
+/// per particle rather than once per pair. Made by Kernel<D>::radius.
+struct KernelRadius {
+  Real h = 1, inv_h = 1, norm = 1, norm_over_h = 1;
+};
 
 template <int D>
 class Kernel {
@@ -34,29 +42,16 @@ class Kernel {
   Real value(Real r, Real h) const {
     const Real q = r / h;
     if (q >= Real(1)) return Real(0);
-    const Real k = norm(h);
-    if (kind_ == KernelKind::kCubicSpline) {
-      if (q <= Real(0.5)) return k * (Real(6) * q * q * (q - Real(1)) + Real(1));
-      const Real f = Real(1) - q;
-      return k * Real(2) * f * f * f;
-    }
-    const Real f = Real(1) - q;
-    const Real f2 = f * f;
-    return k * f2 * f2 * (Real(1) + Real(4) * q);
+    Real w, dw_dq;
+    shape(q, &w, &dw_dq);
+    return norm(h) * w;
   }
 
   /// dW/dr in 1/m^(D+1).
   Real derivative(Real r, Real h) const {
     const Real q = r / h;
     if (q >= Real(1)) return Real(0);
-    const Real k = norm(h) / h;
-    if (kind_ == KernelKind::kCubicSpline) {
-      if (q <= Real(0.5)) return k * q * (Real(18) * q - Real(12));
-      const Real f = Real(1) - q;
-      return -k * Real(6) * f * f;
-    }
-    const Real f = Real(1) - q;
-    return -k * Real(20) * q * f * f * f;
+    return (norm(h) / h) * shape_slope(q);
   }
 
   /// Laplacian of W, d2W/dr2 + (D-1)/r dW/dr, in 1/m^(D+2). Negative near the
@@ -83,11 +78,8 @@ class Kernel {
     return k * (d2 + Real(D - 1) * d1_over_q);
   }
 
-  /// Constants of one support radius, so that loops over a particle's
-  /// neighbours divide once per particle rather than once per pair.
-  struct Radius {
-    Real h = 1, inv_h = 1, norm = 1, norm_over_h = 1;
-  };
+  /// Constants of one support radius (KernelRadius).
+  using Radius = KernelRadius;
   Radius radius(Real h) const {
     Radius c;
     c.h = h;
@@ -101,28 +93,13 @@ class Kernel {
   void value_and_derivative(Real r, Real h, Real* w, Real* dw) const {
     value_and_derivative(r, radius(h), w, dw);
   }
+  /// dW/dr alone, from the constants of c (the same bits as value_and_derivative's).
+  Real derivative(Real r, const Radius& c) const { return c.norm_over_h * shape_slope(r * c.inv_h); }
   void value_and_derivative(Real r, const Radius& c, Real* w, Real* dw) const {
-    const Real q = r * c.inv_h;
-    if (q >= Real(1)) {
-      *w = *dw = Real(0);
-      return;
-    }
-    const Real k = c.norm;
-    if (kind_ == KernelKind::kCubicSpline) {
-      if (q <= Real(0.5)) {
-        *w = k * (Real(6) * q * q * (q - Real(1)) + Real(1));
-        *dw = c.norm_over_h * q * (Real(18) * q - Real(12));
-      } else {
-        const Real f = Real(1) - q;
-        *w = k * Real(2) * f * f * f;
-        *dw = -c.norm_over_h * Real(6) * f * f;
-      }
-      return;
-    }
-    const Real f = Real(1) - q;
-    const Real f3 = f * f * f;
-    *w = k * f3 * f * (Real(1) + Real(4) * q);
-    *dw = -c.norm_over_h * Real(20) * q * f3;
+    Real shape_w, dw_dq;
+    shape(r * c.inv_h, &shape_w, &dw_dq);
+    *w = c.norm * shape_w;
+    *dw = c.norm_over_h * dw_dq;
   }
 
   /// grad W(x, h) for x = x_i - x_j with |x| = r, in 1/m^(D+1).
@@ -171,7 +148,44 @@ class Kernel {
     return Real(0.5) * (laplacian(r, a) + laplacian(r, b));
   }
 
+  /// The kernel's shape in q = r / h >= 0: W / norm and (dW/dq) / norm, 0 for
+  /// q >= 1, for the kind K and the number type R (Real, or simd::Real8 for
+  /// eight q at once, sim/simd.h). Written without a branch on q (the max()
+  /// clamps make the pieces), so that pair loops evaluate it for neighbours at
+  /// random q without mispredicting. Cubic spline: 2 (1 - q)^3 - 8 (1/2 - q)^3
+  /// below q = 1/2 is 6 q^3 - 6 q^2 + 1.
+  template <KernelKind K, typename R>
+  static R shape_value(R q) {
+    const R f = simd::max(R(Real(1)) - q, R(Real(0)));
+    if constexpr (K == KernelKind::kCubicSpline) {
+      const R g = simd::max(R(Real(0.5)) - q, R(Real(0)));
+      return R(Real(2)) * (f * f * f) - R(Real(8)) * (g * g * g);
+    } else {
+      return (f * f) * (f * f) * (R(Real(1)) + R(Real(4)) * q);
+    }
+  }
+  template <KernelKind K, typename R>
+  static R shape_slope(R q) {
+    const R f = simd::max(R(Real(1)) - q, R(Real(0)));
+    if constexpr (K == KernelKind::kCubicSpline) {
+      const R g = simd::max(R(Real(0.5)) - q, R(Real(0)));
+      return R(Real(24)) * (g * g) - R(Real(6)) * (f * f);
+    } else {
+      return R(Real(-20)) * q * (f * f * f);
+    }
+  }
+
  private:
+  void shape(Real q, Real* w, Real* dw_dq) const {
+    *w = kind_ == KernelKind::kCubicSpline ? shape_value<KernelKind::kCubicSpline>(q)
+                                           : shape_value<KernelKind::kWendlandC2>(q);
+    *dw_dq = shape_slope(q);
+  }
+  Real shape_slope(Real q) const {
+    return kind_ == KernelKind::kCubicSpline ? shape_slope<KernelKind::kCubicSpline>(q)
+                                             : shape_slope<KernelKind::kWendlandC2>(q);
+  }
+
   /// Normalisation constant sigma_D / h^D.
   Real norm(Real h) const {
     Real hd = h;

@@ -20,11 +20,7 @@
 #include <type_traits>
 #include <vector>
 
-#if defined(__AVX512F__) && defined(__AVX512VL__)
-#include <immintrin.h>
-#define VSLSPH_GATHER_AVX512 1
-#endif
-
+#include "sim/simd.h"  // VSLSPH_GATHER_AVX512
 #include "sim/types.h"
 
 namespace vslsph {

@@ -81,7 +81,7 @@ void compute_density(World<D>& w) {
   w.boundary_gradient.resize(f.size());
   PairFactor* const fluid_factor = w.fluid_grad_factor.data();
   PairFactor* const boundary_factor = w.boundary_grad_factor.data();
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(dynamic, kPairLoopChunk)
   for (std::ptrdiff_t i = 0; i < n; ++i) {
     const Real hi = f.h[i];
     const auto ci = kernel.radius(hi);

@@ -17,7 +17,7 @@ void ViscosityStandard<D>::add_acceleration(World<D>& w) {
   const std::ptrdiff_t n = std::ptrdiff_t(f.size());
   const PairFactor* fluid_factor = w.fluid_grad_factor.data();
   const PairFactor* boundary_factor = w.boundary_grad_factor.data();
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(dynamic, kPairLoopChunk)
   for (std::ptrdiff_t i = 0; i < n; ++i) {
     Vec<D> ai = Vec<D>::Zero();
     const Vec<D> xi = f.x[i], vi = f.v[i];
@@ -25,8 +25,8 @@ void ViscosityStandard<D>::add_acceleration(World<D>& w) {
       const Index j = w.fluid_neighbors.index[e];
       const Vec<D> xij = xi - f.x[j];
       const Real rho_ij = Real(0.5) * (f.rho[i] + f.rho[j]);
-      // gradW_ij = factor * x_ij, so the pair term is a multiple of x_ij.
-      ai += ((f.mass[j] / rho_ij) * ((vi - f.v[j]).dot(xij) / (xij.squaredNorm() + eps)) * fluid_factor[e]) * xij;
+      // gradW_ij = factor * x_ij, so the pair term is a multiple of x_ij (one division per pair).
+      ai += ((f.mass[j] * (vi - f.v[j]).dot(xij) * fluid_factor[e]) / (rho_ij * (xij.squaredNorm() + eps))) * xij;
     }
     ai *= c * nu_;
     if (nu_boundary_ > 0) {

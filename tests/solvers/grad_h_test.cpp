@@ -37,6 +37,43 @@ void check_grad_h_pair_forces_cancel() {
 TEST(GradH, PairForcesCancel2D) { check_grad_h_pair_forces_cancel<2>(); }
 TEST(GradH, PairForcesCancel3D) { check_grad_h_pair_forces_cancel<3>(); }
 
+// The density pass takes eight list entries at a time where a particle has
+// them (sim/simd.h) and the rest one at a time; either way the factor that
+// entry (i, j) stores for h_j must be, bit for bit, the one entry (j, i) stores
+// for its own h: the force's exact f_ij = -f_ji rests on it. In a cloud where
+// some particles have fewer than eight neighbours and some many more, pairs
+// of every kind of path mix.
+template <int D>
+void check_reverse_entries_agree() {
+  World<D> w = test::random_cloud<D>(D == 2 ? 300 : 600, D == 2 ? 0.25 : 0.15, 0.01, 0.8, 1.4);
+  update_neighbors(w);
+  GradHTerms terms;
+  terms.dh_drho.assign(w.fluid.size(), 0);
+  compute_gather_density(w, &terms);
+  const NeighborLists& lists = w.fluid_neighbors;
+  std::size_t few = 0, many = 0, pairs = 0;
+  for (std::size_t i = 0; i < w.fluid.size(); ++i) {
+    const Index count = lists.offset[i + 1] - lists.offset[i];
+    few += count < 8 ? 1 : 0;
+    many += count >= 16 ? 1 : 0;
+    for (Index e = lists.offset[i]; e < lists.offset[i + 1]; ++e) {
+      const Index j = lists.index[e];
+      Index back = lists.offset[j];
+      while (back < lists.offset[j + 1] && lists.index[back] != Index(i)) ++back;
+      ASSERT_LT(back, lists.offset[j + 1]) << "the lists are not symmetric at (" << i << ", " << j << ")";
+      ASSERT_EQ(terms.other_factor[e], terms.own_factor[back]) << "entry (" << i << ", " << j << ")";
+      ASSERT_EQ(w.fluid_grad_factor[e], w.fluid_grad_factor[back]) << "entry (" << i << ", " << j << ")";
+      ++pairs;
+    }
+  }
+  EXPECT_GT(few, 0u) << "no particle with fewer than 8 neighbours: the one-at-a-time path is not mixed in";
+  EXPECT_GT(many, 0u) << "no particle with 16 or more neighbours: the eight-at-a-time path is not exercised";
+  EXPECT_GT(pairs, 1000u);
+}
+
+TEST(GradH, ReverseEntriesAgreeBitForBit2D) { check_reverse_entries_agree<2>(); }
+TEST(GradH, ReverseEntriesAgreeBitForBit3D) { check_reverse_entries_agree<3>(); }
+
 // The gathered density with h_i == h_j everywhere is the averaged one of compute_density.
 TEST(GradH, GatherDensityEqualsAveragedAtUniformH) {
   World<2> w = test::random_cloud<2>(300, 0.25, 0.01, 1.0, 1.0);

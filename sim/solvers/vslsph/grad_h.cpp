@@ -1,31 +1,72 @@
 #include "sim/solvers/vslsph/grad_h.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <type_traits>
+
+#include "sim/simd.h"
 
 namespace vslsph {
 namespace {
 
-// One pair at distance r (m) of a particle with support constants ci and a
-// partner of support h_other: W(r, h_i), its dh term D W + r dW/dr, and the
-// gradient factors (dW/dr)/r with h_i, with h_other and averaged (Eq. 17; bit-identical to
-// Kernel::pair_derivative / r, since addition commutes).
+// One fluid-boundary pair at distance r (m), the particle's support constants
+// ci and the wall particle's cj: W(r, h_i), its dh term D W + r dW/dr, and the
+// gradient factors (dW/dr)/r with h_i, with h_j and averaged (Eq. 17).
 struct PairTerms {
   Real w_own, dh_term, own_factor, other_factor, averaged_factor;
 };
 
 template <int D>
-PairTerms pair_terms(const Kernel<D>& kernel, Real r, const typename Kernel<D>::Radius& ci, Real h_other) {
+inline PairTerms pair_terms(const Kernel<D>& kernel, Real r, const typename Kernel<D>::Radius& ci,
+                            const typename Kernel<D>::Radius& cj) {
   Real wi, dwi;
   kernel.value_and_derivative(r, ci, &wi, &dwi);
-  Real dwj = dwi;
-  if (h_other != ci.h) {
-    Real wj;
-    kernel.value_and_derivative(r, h_other, &wj, &dwj);
-  }
+  const Real dwj = cj.h == ci.h ? dwi : kernel.derivative(r, cj);
   const Real inv_r = r > 0 ? Real(1) / r : Real(0);
   return {wi, Real(D) * wi + r * dwi, dwi * inv_r, dwj * inv_r,
-          (h_other == ci.h ? dwi : Real(0.5) * (dwi + dwj)) * inv_r};
+          (cj.h == ci.h ? dwi : Real(0.5) * (dwi + dwj)) * inv_r};
+}
+
+// Particle i's sums over its fluid list entries [begin, end) for the kernel
+// kind K: sum m_j W(r, h_i) and sum m_j (D W + r dW/dr), and each entry's three
+// factors as pair_terms gives them. This pass is most of a VSLSPH step's
+// arithmetic; it runs eight entries at a time where it can (sim/simd.h), with
+// the same operations as one at a time, so own_ji == other_ij bit for bit.
+// radius is read as an array of Reals: KernelRadius is four of them.
+template <int D, KernelKind K>
+std::array<Real, 2> fluid_pair_sums(const Real* x, const Real* mass, const Real* radius, const Index* index,
+                                    Index begin, Index end, const Vec<D>& xi, const KernelRadius& ci,
+                                    PairFactor* own, PairFactor* other, PairFactor* averaged) {
+  static_assert(sizeof(KernelRadius) == 4 * sizeof(Real), "fluid_pair_sums reads KernelRadius as 4 Reals");
+  return simd::sum_entries<2>(begin, end, [&](Index e, auto& sums) {
+    using R = std::decay_t<decltype(sums[0])>;
+    using simd::gather;
+    const auto j = simd::neighbor_indices<R>(index, e);
+    const R dx = R(xi[0]) - gather<D, 0>(x, j), dy = R(xi[1]) - gather<D, 1>(x, j);
+    R r2 = dx * dx + dy * dy;
+    if constexpr (D == 3) {
+      const R dz = R(xi[2]) - gather<D, 2>(x, j);
+      r2 += dz * dz;
+    }
+    const R r = simd::sqrt(r2);
+    // Every value is computed, then selected: no division under a condition.
+    const auto apart = r > R(Real(0));
+    const R inv_r = simd::select(apart, R(Real(1)), R(Real(0))) / simd::select(apart, r, R(Real(1)));
+    const R qi = r * R(ci.inv_h);
+    const R wi = R(ci.norm) * Kernel<D>::template shape_value<K>(qi);
+    const R dwi = R(ci.norm_over_h) * Kernel<D>::template shape_slope<K>(qi);
+    const R hj = gather<4, 0>(radius, j), inv_hj = gather<4, 1>(radius, j), norm_over_hj = gather<4, 3>(radius, j);
+    const auto same_h = hj == R(ci.h);
+    const R dwj = simd::select(same_h, dwi, norm_over_hj * Kernel<D>::template shape_slope<K>(r * inv_hj));
+    const R mean = R(Real(0.5)) * (dwi + dwj);
+    const R m = gather(mass, j);
+    sums[0] += m * wi;
+    sums[1] += m * (R(Real(D)) * wi + r * dwi);
+    simd::store(own + e, dwi * inv_r);
+    simd::store(other + e, dwj * inv_r);
+    simd::store(averaged + e, simd::select(same_h, dwi, mean) * inv_r);
+  });
 }
 
 }  // namespace
@@ -45,34 +86,42 @@ void compute_gather_density(World<D>& w, GradHTerms* t) {
   resize_with_slack(t->boundary_factor, wall_pairs);
   t->omega.resize(f.size());
   w.boundary_gradient.resize(f.size());
+  // Kernel constants per particle, once per step: a pair then divides only for 1/r.
+  std::vector<KernelRadius>& radius = t->kernel_radius;
+  radius.resize(f.size());
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t i = 0; i < n; ++i) radius[i] = kernel.radius(f.h[i]);
   PairFactor* const averaged = w.fluid_grad_factor.data();
   PairFactor* const averaged_wall = w.boundary_grad_factor.data();
   PairFactor* const own = t->own_factor.data();
   PairFactor* const other = t->other_factor.data();
   PairFactor* const own_wall = t->boundary_factor.data();
-#pragma omp parallel for schedule(static)
+  const Real* const x = f.x.data()->data();  // D coordinates per particle, contiguous
+  const Index* const index = w.fluid_neighbors.index.data();
+#pragma omp parallel for schedule(dynamic, kPairLoopChunk)
   for (std::ptrdiff_t i = 0; i < n; ++i) {
     const Real hi = f.h[i];
-    const auto ci = kernel.radius(hi);
+    const auto& ci = radius[i];
     const Vec<D> xi = f.x[i];
     const Real self = kernel.self_value(hi);
     Real rho = f.mass[i] * self;
     Real drho_dh = -f.mass[i] * Real(D) * self;  // times 1/h_i below
-    for (Index e = w.fluid_neighbors.offset[i]; e < w.fluid_neighbors.offset[i + 1]; ++e) {
-      const Index j = w.fluid_neighbors.index[e];
-      const PairTerms p = pair_terms(kernel, (xi - f.x[j]).norm(), ci, f.h[j]);
-      rho += f.mass[j] * p.w_own;
-      drho_dh -= f.mass[j] * p.dh_term;
-      own[e] = p.own_factor;
-      other[e] = p.other_factor;
-      averaged[e] = p.averaged_factor;
-    }
+    const Index begin = w.fluid_neighbors.offset[i], end = w.fluid_neighbors.offset[i + 1];
+    const Real* const radius_reals = &radius.data()->h;
+    const std::array<Real, 2> sums =
+        kernel.kind() == KernelKind::kCubicSpline
+            ? fluid_pair_sums<D, KernelKind::kCubicSpline>(x, f.mass.data(), radius_reals, index, begin, end, xi,
+                                                           ci, own, other, averaged)
+            : fluid_pair_sums<D, KernelKind::kWendlandC2>(x, f.mass.data(), radius_reals, index, begin, end, xi,
+                                                          ci, own, other, averaged);
+    rho += sums[0];
+    drho_dh -= sums[1];
     Real wall = 0, dwall_dh = 0;
     Vec<D> averaged_gradient = Vec<D>::Zero();  // World::boundary_gradient, as compute_density caches it
     for (Index e = w.boundary_neighbors.offset[i]; e < w.boundary_neighbors.offset[i + 1]; ++e) {
       const Index k = w.boundary_neighbors.index[e];
       const Vec<D> xib = xi - b.x[k];
-      const PairTerms p = pair_terms(kernel, xib.norm(), ci, b.h[k]);
+      const PairTerms p = pair_terms(kernel, xib.norm(), ci, b.h[k] == hi ? ci : kernel.radius(b.h[k]));
       wall += b.volume[k] * p.w_own;
       dwall_dh -= b.volume[k] * p.dh_term;
       own_wall[e] = p.own_factor;
@@ -98,7 +147,7 @@ void add_grad_h_pressure_acceleration(World<D>& w, GradHTerms* terms) {
   coefficient.resize(f.size());
 #pragma omp parallel for schedule(static)
   for (std::ptrdiff_t i = 0; i < n; ++i) coefficient[i] = f.p[i] / (t.omega[i] * f.rho[i] * f.rho[i]);
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(dynamic, kPairLoopChunk)
   for (std::ptrdiff_t i = 0; i < n; ++i) {
     const Vec<D> xi = f.x[i];
     const Real ci = coefficient[i];
@@ -125,7 +174,7 @@ void predict_gather_density(const World<D>& w, const GradHTerms& t, Real dt, Rea
   const std::ptrdiff_t n = std::ptrdiff_t(f.size());
   const PairFactor* own = t.own_factor.data();
   const PairFactor* own_wall = t.boundary_factor.data();
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(dynamic, kPairLoopChunk)
   for (std::ptrdiff_t i = 0; i < n; ++i) {
     const Vec<D> vi = f.v[i] + dt * f.a[i];
     const Vec<D> xi = f.x[i];
