@@ -380,7 +380,7 @@ MemoryUse Simulation<D>::memory_use() const {
   m.candidate_lists = w.candidates.fluid.heap_bytes() + w.candidates.boundary.heap_bytes() +
                       heap_bytes(w.candidates.x_ref) + heap_bytes(w.candidates.h_ref);
   m.pair_factors = heap_bytes(w.fluid_grad_factor) + heap_bytes(w.boundary_grad_factor) +
-                   heap_bytes(w.boundary_gradient);
+                   heap_bytes(w.boundary_gradient) + heap_bytes(w.kernel_radius);
   m.search = w.fluid_grid.heap_bytes() + w.search.heap_bytes();
   m.solver = solver_->heap_bytes();
   for (const auto& e : w.effects) m.effects += e->heap_bytes();
@@ -584,7 +584,7 @@ double estimate_heap_bytes(const Scene& scene, const std::string& solver, double
   double per_fluid = state + (iterative ? state : 0);          // the copy a retry restarts from
   per_fluid += listed * index + 2 * index;                     // exact lists, fluid and boundary
   per_fluid += candidates * listed * index + 2 * index + vec + real;  // candidates, their x and h
-  per_fluid += listed * factor + vec;                          // pair factors, boundary gradient
+  per_fluid += listed * factor + vec + 4 * real;               // pair factors, boundary gradient, kernel constants
   const double grid = 5 * index + 2 * vec + 3 * real;          // per point: sort, cells, sorted x, h, max h
   per_fluid += grid;
   if (solver == "vslsph") per_fluid += 2 * listed * factor + 3 * real;  // grad-h factors, Omega, slope

@@ -5,6 +5,9 @@
 #include <cmath>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
+
+#include "sim/simd.h"
 
 #include "sim/guard.h"
 
@@ -71,6 +74,55 @@ void update_neighbors(World<D>& w) {
 }
 
 template <int D>
+const std::vector<KernelRadius>& update_kernel_radius(World<D>& w) {
+  std::vector<KernelRadius>& radius = w.kernel_radius;
+  radius.resize(w.fluid.size());
+  const std::ptrdiff_t n = std::ptrdiff_t(radius.size());
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t i = 0; i < n; ++i) radius[i] = w.kernel.radius(w.fluid.h[i]);
+  return radius;
+}
+
+namespace {
+
+// Particle i's sum_j m_j W_ij over its fluid entries [begin, end), W_ij the
+// kernel averaged over h_i and h_j (Kernel::pair_value_and_derivative: the same
+// operations), and each entry's factor (dW_ij/dr) / r. Eight entries at a time
+// where it can (sim/simd.h); radius is World::kernel_radius read as Reals.
+template <int D, KernelKind K>
+Real fluid_density_sum(const Real* x, const Real* mass, const Real* radius, const Index* index, Index begin,
+                       Index end, const Vec<D>& xi, const KernelRadius& ci, PairFactor* factor) {
+  static_assert(sizeof(KernelRadius) == 4 * sizeof(Real), "fluid_density_sum reads KernelRadius as 4 Reals");
+  return simd::sum_entries<1>(begin, end, [&](Index e, auto& sums) {
+    using R = std::decay_t<decltype(sums[0])>;
+    using simd::gather;
+    const auto j = simd::neighbor_indices<R>(index, e);
+    const R dx = R(xi[0]) - gather<D, 0>(x, j), dy = R(xi[1]) - gather<D, 1>(x, j);
+    R r2 = dx * dx + dy * dy;
+    if constexpr (D == 3) {
+      const R dz = R(xi[2]) - gather<D, 2>(x, j);
+      r2 += dz * dz;
+    }
+    const R r = simd::sqrt(r2);
+    const auto apart = r > R(Real(0));
+    const R inv_r = simd::select(apart, R(Real(1)), R(Real(0))) / simd::select(apart, r, R(Real(1)));
+    const R qi = r * R(ci.inv_h);
+    const R wi = R(ci.norm) * Kernel<D>::template shape_value<K>(qi);
+    const R dwi = R(ci.norm_over_h) * Kernel<D>::template shape_slope<K>(qi);
+    const R qj = r * gather<4, 1>(radius, j);
+    const R wj = gather<4, 2>(radius, j) * Kernel<D>::template shape_value<K>(qj);
+    const R dwj = gather<4, 3>(radius, j) * Kernel<D>::template shape_slope<K>(qj);
+    const auto same_h = gather<4, 0>(radius, j) == R(ci.h);
+    const R w_pair = simd::select(same_h, wi, R(Real(0.5)) * (wi + wj));
+    const R dw_pair = simd::select(same_h, dwi, R(Real(0.5)) * (dwi + dwj));
+    sums[0] += gather(mass, j) * w_pair;
+    simd::store(factor + e, dw_pair * inv_r);
+  })[0];
+}
+
+}  // namespace
+
+template <int D>
 void compute_density(World<D>& w) {
   FluidParticles<D>& f = w.fluid;
   const BoundaryParticles<D>& b = w.boundary;
@@ -81,20 +133,22 @@ void compute_density(World<D>& w) {
   w.boundary_gradient.resize(f.size());
   PairFactor* const fluid_factor = w.fluid_grad_factor.data();
   PairFactor* const boundary_factor = w.boundary_grad_factor.data();
+  const std::vector<KernelRadius>& radius = update_kernel_radius(w);
+  const Real* const x = f.x.data()->data();  // D coordinates per particle, contiguous
+  const Real* const radius_reals = &radius.data()->h;
+  const Index* const index = w.fluid_neighbors.index.data();
 #pragma omp parallel for schedule(dynamic, kPairLoopChunk)
   for (std::ptrdiff_t i = 0; i < n; ++i) {
     const Real hi = f.h[i];
-    const auto ci = kernel.radius(hi);
+    const KernelRadius& ci = radius[i];
     const Vec<D> xi = f.x[i];
+    const Index begin = w.fluid_neighbors.offset[i], end = w.fluid_neighbors.offset[i + 1];
     Real rho = f.mass[i] * kernel.self_value(hi);
-    for (Index e = w.fluid_neighbors.offset[i]; e < w.fluid_neighbors.offset[i + 1]; ++e) {
-      const Index j = w.fluid_neighbors.index[e];
-      const Real r = (xi - f.x[j]).norm();
-      Real value, derivative;
-      kernel.pair_value_and_derivative(r, ci, f.h[j], &value, &derivative);
-      rho += f.mass[j] * value;
-      fluid_factor[e] = r > 0 ? derivative / r : Real(0);
-    }
+    rho += kernel.kind() == KernelKind::kCubicSpline
+               ? fluid_density_sum<D, KernelKind::kCubicSpline>(x, f.mass.data(), radius_reals, index, begin, end,
+                                                                xi, ci, fluid_factor)
+               : fluid_density_sum<D, KernelKind::kWendlandC2>(x, f.mass.data(), radius_reals, index, begin, end,
+                                                               xi, ci, fluid_factor);
     Real boundary = 0;
     Vec<D> gradient = Vec<D>::Zero();  // sum_b V_b gradW_ib, see boundary_volume_gradient
     for (Index e = w.boundary_neighbors.offset[i]; e < w.boundary_neighbors.offset[i + 1]; ++e) {
@@ -217,6 +271,7 @@ Real mean_compression_error(const std::vector<Real>& rho, Real rest_density) {
 #define VSLSPH_INSTANTIATE(D)                                           \
   template void update_neighbors<D>(World<D>&);                         \
   template void compute_density<D>(World<D>&);                          \
+  template const std::vector<KernelRadius>& update_kernel_radius<D>(World<D>&); \
   template void compute_nonpressure_acceleration<D>(World<D>&);         \
   template Real max_speed<D>(const World<D>&);                          \
   template Real cfl_time_step<D>(const World<D>&, Real, Real);          \

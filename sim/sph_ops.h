@@ -14,6 +14,11 @@ namespace vslsph {
 template <int D>
 void update_neighbors(World<D>& world);
 
+/// Fills world.kernel_radius with each fluid particle's kernel constants for
+/// its current h and returns it.
+template <int D>
+const std::vector<KernelRadius>& update_kernel_radius(World<D>& world);
+
 /// rho_i = m_i W(0, h_i) + sum_j m_j W_ij + sum_b rho0 V_b W_ib, with the pair
 /// kernel averaged over h_i and h_j (Akinci et al. 2012 boundary term).
 template <int D>

@@ -78,6 +78,9 @@ struct World {
   /// boundary_volume_gradient: compute_density fills it once per step, for the
   /// current positions and h, instead of each force loop and solver iteration.
   VecArray<D> boundary_gradient;
+  /// Each fluid particle's kernel constants for its h (Kernel::radius), filled
+  /// by the density pass of the step, so that a pair divides only for 1/r.
+  std::vector<KernelRadius> kernel_radius;
   /// Scratch of the force loops, one value per fluid particle (kept from step
   /// to step so that a step allocates nothing).
   std::vector<Real> scratch;

@@ -6,6 +6,7 @@
 #include <type_traits>
 
 #include "sim/simd.h"
+#include "sim/sph_ops.h"
 
 namespace vslsph {
 namespace {
@@ -86,11 +87,7 @@ void compute_gather_density(World<D>& w, GradHTerms* t) {
   resize_with_slack(t->boundary_factor, wall_pairs);
   t->omega.resize(f.size());
   w.boundary_gradient.resize(f.size());
-  // Kernel constants per particle, once per step: a pair then divides only for 1/r.
-  std::vector<KernelRadius>& radius = t->kernel_radius;
-  radius.resize(f.size());
-#pragma omp parallel for schedule(static)
-  for (std::ptrdiff_t i = 0; i < n; ++i) radius[i] = kernel.radius(f.h[i]);
+  const std::vector<KernelRadius>& radius = update_kernel_radius(w);
   PairFactor* const averaged = w.fluid_grad_factor.data();
   PairFactor* const averaged_wall = w.boundary_grad_factor.data();
   PairFactor* const own = t->own_factor.data();

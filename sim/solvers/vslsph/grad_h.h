@@ -29,7 +29,6 @@
 
 #include <vector>
 
-#include "sim/kernels.h"
 #include "sim/world.h"
 
 namespace vslsph {
@@ -41,13 +40,11 @@ struct GradHTerms {
   std::vector<PairFactor> own_factor;     ///< per fluid pair entry: (dW(r, h_i)/dr) / r, 1/m^(D+2)
   std::vector<PairFactor> other_factor;   ///< per fluid pair entry: (dW(r, h_j)/dr) / r
   std::vector<PairFactor> boundary_factor;  ///< per boundary pair entry: (dW(r, h_i)/dr) / r
-  std::vector<KernelRadius> kernel_radius;  ///< per fluid particle: its kernel's constants, this step
   std::vector<Real> coefficient;    ///< P_i / (Omega_i rho_i^2) of the force pass, m^(D+2)/(kg s^2)
 
   std::size_t heap_bytes() const {
     return vslsph::heap_bytes(dh_drho) + vslsph::heap_bytes(omega) + vslsph::heap_bytes(own_factor) +
-           vslsph::heap_bytes(other_factor) + vslsph::heap_bytes(boundary_factor) + vslsph::heap_bytes(coefficient) +
-           vslsph::heap_bytes(kernel_radius);
+           vslsph::heap_bytes(other_factor) + vslsph::heap_bytes(boundary_factor) + vslsph::heap_bytes(coefficient);
   }
 };
 
