@@ -12,7 +12,6 @@ template <int D>
 void CellGrid<D>::build(const VecArray<D>& x, const std::vector<Real>& h, Real min_cell_size) {
   const std::size_t n = x.size();
   sorted_.resize(n);
-  xs_.resize(n);
   hs_.resize(n);
   for (auto& p : ps_) p.resize(n);
   cell_of_.resize(n);
@@ -70,7 +69,6 @@ void CellGrid<D>::build(const VecArray<D>& x, const std::vector<Real>& h, Real m
   for (std::size_t i = 0; i < n; ++i) sorted_[fill_[cell_of_[i]]++] = Index(i);
 #pragma omp parallel for schedule(static)
   for (std::size_t k = 0; k < n; ++k) {
-    xs_[k] = x[sorted_[k]];
     hs_[k] = h[sorted_[k]];
     for (int d = 0; d < D; ++d) ps_[d][k] = x[sorted_[k]][d];
   }
@@ -118,7 +116,7 @@ template <int D>
 std::size_t CellGrid<D>::heap_bytes() const {
   std::size_t bytes = vslsph::heap_bytes(cell_start_) + vslsph::heap_bytes(near_max_h_) +
                       vslsph::heap_bytes(dilate_scratch_) + vslsph::heap_bytes(fill_) + vslsph::heap_bytes(sorted_) +
-                      vslsph::heap_bytes(cell_of_) + vslsph::heap_bytes(xs_) + vslsph::heap_bytes(hs_);
+                      vslsph::heap_bytes(cell_of_) + vslsph::heap_bytes(hs_);
   for (const auto& p : ps_) bytes += vslsph::heap_bytes(p);
   return bytes;
 }

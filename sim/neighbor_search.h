@@ -75,7 +75,8 @@ struct ListBuffer {
 };
 
 /// Points counting-sorted into a dense uniform grid over their bounding box.
-/// Keeps sorted copies of the positions and radii so queries stream memory.
+/// Keeps sorted copies of the positions (one array per axis) and radii so
+/// queries stream memory.
 template <int D>
 class CellGrid {
  public:
@@ -122,9 +123,8 @@ class CellGrid {
   std::vector<Index> fill_;        // scratch of build
   std::vector<Index> sorted_;
   std::vector<Index> cell_of_;     // scratch
-  VecArray<D> xs_;                 // positions in sorted order
   std::vector<Real> hs_;           // radii in sorted order
-  std::array<std::vector<Real>, D> ps_;  // positions in sorted order, one array per axis (gather's SIMD path)
+  std::array<std::vector<Real>, D> ps_;  // positions in sorted order, one array per axis (SIMD loads)
 };
 
 /// Owns the grids and buffers reused from step to step.
@@ -204,7 +204,8 @@ void CellGrid<D>::for_each_near(const Vec<D>& x, Real r, Visit&& visit, Real mar
     const Index kb = cell_start_[row_base + lo[0]];
     const Index ke = cell_start_[row_base + hi[0] + 1];
     for (Index k = kb; k < ke; ++k) {
-      const Vec<D> dx = x - xs_[k];
+      Vec<D> dx;
+      for (int d = 0; d < D; ++d) dx[d] = x[d] - ps_[d][k];
       const Real d2 = dx.squaredNorm();
       const Real reach_k = std::max(r, hs_[k]) + margin;
       if (d2 < reach_k * reach_k) visit(sorted_[k], dx, d2);
@@ -223,7 +224,6 @@ inline void CellGrid<D>::gather(const Vec<D>& x, Real r, Real margin, Index skip
                                 ListBuffer* exact) const {
   Eigen::Matrix<long, D, 1> lo, hi;
   if (!query_box(x, r, margin, &lo, &hi)) return;
-  const Vec<D>* const xs = xs_.data();
   const Real* const hs = hs_.data();
   const Index* const sorted = sorted_.data();
 #ifdef VSLSPH_GATHER_AVX512
@@ -284,7 +284,8 @@ inline void CellGrid<D>::gather(const Vec<D>& x, Real r, Real margin, Index skip
     Index* const e = exact ? exact->room(ke - kb) : nullptr;
     std::size_t m = 0, me = 0;
     for (Index k = kb; k < ke; ++k) {
-      const Vec<D> dx = x - xs[k];
+      Vec<D> dx;
+      for (int d = 0; d < D; ++d) dx[d] = x[d] - ps_[d][k];
       const Real d2 = dx.squaredNorm();
       const Real near = std::max(r, hs[k]);
       const Real reach_k = near + margin;
