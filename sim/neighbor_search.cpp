@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 namespace vslsph {
@@ -18,7 +19,7 @@ void CellGrid<D>::build(const VecArray<D>& x, const std::vector<Real>& h, Real m
   max_h_ = 0;
   if (n == 0) {
     cell_start_.assign(2, 0);
-    near_max_h_.assign(1, Real(0));
+    near_max_h_.assign(1, 0.0f);
     dims_.setOnes();
     return;
   }
@@ -92,7 +93,9 @@ void CellGrid<D>::build(const VecArray<D>& x, const std::vector<Real>& h, Real m
   for (std::ptrdiff_t c = 0; c < n_cells; ++c) {
     Real m = 0;
     for (Index k = cell_start_[c]; k < cell_start_[c + 1]; ++k) m = std::max(m, hs_[k]);
-    near_max_h_[std::size_t(c)] = m;
+    float bound = float(m);
+    if (Real(bound) < m) bound = std::nextafter(bound, std::numeric_limits<float>::infinity());
+    near_max_h_[std::size_t(c)] = bound;
   }
   dilate_scratch_.resize(cells);
   std::size_t stride = 1;
@@ -103,7 +106,7 @@ void CellGrid<D>::build(const VecArray<D>& x, const std::vector<Real>& h, Real m
     for (std::ptrdiff_t c = 0; c < n_cells; ++c) {
       const long k = long((std::size_t(c) / s) % std::size_t(dim));
       const long a = std::max(0L, k - R), b = std::min(dim - 1, k + R);
-      Real m = 0;
+      float m = 0;
       for (long q = a; q <= b; ++q) m = std::max(m, near_max_h_[std::size_t(c) + std::size_t(q - k) * s]);
       dilate_scratch_[std::size_t(c)] = m;
     }

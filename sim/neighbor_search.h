@@ -117,8 +117,10 @@ class CellGrid {
   /// Per cell c, the largest h of any point within near_reach_cells_ cells of
   /// c along every axis (m): every point that can reach a query point in c
   /// with a margin up to near_margin_.
-  std::vector<Real> near_max_h_;
-  std::vector<Real> dilate_scratch_;
+  /// In float, rounded up (a bound on the reach, not a distance: a query may
+  /// scan one cell more, never fewer): half the bytes of the largest table.
+  std::vector<float> near_max_h_;
+  std::vector<float> dilate_scratch_;
   Real near_margin_ = 0;  ///< m
   std::vector<Index> fill_;        // scratch of build
   std::vector<Index> sorted_;
@@ -180,7 +182,7 @@ inline bool CellGrid<D>::query_box(const Vec<D>& x, Real r, Real margin, Eigen::
       inside = inside && k >= 0 && k < Real(dims_[d]);
       c = c * std::size_t(dims_[d]) + (inside ? std::size_t(k) : 0);
     }
-    if (inside) h_near = near_max_h_[c];
+    if (inside) h_near = Real(near_max_h_[c]);
   }
   const Real reach = (r > h_near ? r : h_near) + margin;
   Eigen::Matrix<long, D, 1>& lo = *lo_out;
