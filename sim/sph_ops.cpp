@@ -137,7 +137,7 @@ void compute_density(World<D>& w) {
   const Real* const x = f.x.data()->data();  // D coordinates per particle, contiguous
   const Real* const radius_reals = &radius.data()->h;
   const Index* const index = w.fluid_neighbors.index.data();
-#pragma omp parallel for schedule(dynamic, kPairLoopChunk)
+#pragma omp parallel for schedule(static)
   for (std::ptrdiff_t i = 0; i < n; ++i) {
     const Real hi = f.h[i];
     const KernelRadius& ci = radius[i];

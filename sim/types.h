@@ -42,12 +42,5 @@ void resize_with_slack(std::vector<T, Allocator>& values, std::size_t n) {
 /// pi, spelled once.
 inline constexpr Real kPi = Real(3.14159265358979323846);
 
-/// Particles per chunk of the OpenMP loops over neighbour pairs, which run
-/// `schedule(dynamic, kPairLoopChunk)`: a splash's sparse particles and the
-/// bulk's full neighbourhoods sit in different parts of the (sorted) storage,
-/// and another process may slow one core, so equal index ranges would leave
-/// one thread waiting at the loop's end. Each particle's result does not
-/// depend on the schedule, so runs stay bit-reproducible.
-inline constexpr int kPairLoopChunk = 512;
 
 }  // namespace vslsph

@@ -17,7 +17,7 @@ void ViscosityStandard<D>::add_acceleration(World<D>& w) {
   const std::ptrdiff_t n = std::ptrdiff_t(f.size());
   const PairFactor* fluid_factor = w.fluid_grad_factor.data();
   const PairFactor* boundary_factor = w.boundary_grad_factor.data();
-#pragma omp parallel for schedule(dynamic, kPairLoopChunk)
+#pragma omp parallel for schedule(static)
   for (std::ptrdiff_t i = 0; i < n; ++i) {
     Vec<D> ai = Vec<D>::Zero();
     const Vec<D> xi = f.x[i], vi = f.v[i];

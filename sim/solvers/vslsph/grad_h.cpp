@@ -95,7 +95,7 @@ void compute_gather_density(World<D>& w, GradHTerms* t) {
   PairFactor* const own_wall = t->boundary_factor.data();
   const Real* const x = f.x.data()->data();  // D coordinates per particle, contiguous
   const Index* const index = w.fluid_neighbors.index.data();
-#pragma omp parallel for schedule(dynamic, kPairLoopChunk)
+#pragma omp parallel for schedule(static)
   for (std::ptrdiff_t i = 0; i < n; ++i) {
     const Real hi = f.h[i];
     const auto& ci = radius[i];
@@ -144,7 +144,7 @@ void add_grad_h_pressure_acceleration(World<D>& w, GradHTerms* terms) {
   coefficient.resize(f.size());
 #pragma omp parallel for schedule(static)
   for (std::ptrdiff_t i = 0; i < n; ++i) coefficient[i] = f.p[i] / (t.omega[i] * f.rho[i] * f.rho[i]);
-#pragma omp parallel for schedule(dynamic, kPairLoopChunk)
+#pragma omp parallel for schedule(static)
   for (std::ptrdiff_t i = 0; i < n; ++i) {
     const Vec<D> xi = f.x[i];
     const Real ci = coefficient[i];
@@ -171,7 +171,7 @@ void predict_gather_density(const World<D>& w, const GradHTerms& t, Real dt, Rea
   const std::ptrdiff_t n = std::ptrdiff_t(f.size());
   const PairFactor* own = t.own_factor.data();
   const PairFactor* own_wall = t.boundary_factor.data();
-#pragma omp parallel for schedule(dynamic, kPairLoopChunk)
+#pragma omp parallel for schedule(static)
   for (std::ptrdiff_t i = 0; i < n; ++i) {
     const Vec<D> vi = f.v[i] + dt * f.a[i];
     const Vec<D> xi = f.x[i];

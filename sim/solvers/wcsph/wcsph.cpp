@@ -160,7 +160,7 @@ void add_pressure_acceleration(World<D>& w, const std::vector<Real>* boundary_te
   for (std::ptrdiff_t i = 0; i < n; ++i) dp[i] = f.p[i] / (f.rho[i] * f.rho[i]);
   // Kernel gradients come from the factors compute_density cached for this step.
   const PairFactor* fluid_factor = w.fluid_grad_factor.data();
-#pragma omp parallel for schedule(dynamic, kPairLoopChunk)
+#pragma omp parallel for schedule(static)
   for (std::ptrdiff_t i = 0; i < n; ++i) {
     Vec<D> ai = Vec<D>::Zero();
     const Vec<D> xi = f.x[i];
