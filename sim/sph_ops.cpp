@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -81,12 +82,15 @@ void compute_density(World<D>& w) {
   w.boundary_gradient.resize(f.size());
   PairFactor* const fluid_factor = w.fluid_grad_factor.data();
   PairFactor* const boundary_factor = w.boundary_grad_factor.data();
+  if (w.track_nearest_fluid) w.nearest_fluid_m.resize(f.size());
+  Real* const nearest = w.track_nearest_fluid ? w.nearest_fluid_m.data() : nullptr;
 #pragma omp parallel for schedule(static)
   for (std::ptrdiff_t i = 0; i < n; ++i) {
     const Real hi = f.h[i];
     const auto ci = kernel.radius(hi);
     const Vec<D> xi = f.x[i];
     Real rho = f.mass[i] * kernel.self_value(hi);
+    Real r_min = std::numeric_limits<Real>::infinity();
     for (Index e = w.fluid_neighbors.offset[i]; e < w.fluid_neighbors.offset[i + 1]; ++e) {
       const Index j = w.fluid_neighbors.index[e];
       const Real r = (xi - f.x[j]).norm();
@@ -94,7 +98,9 @@ void compute_density(World<D>& w) {
       kernel.pair_value_and_derivative(r, ci, f.h[j], &value, &derivative);
       rho += f.mass[j] * value;
       fluid_factor[e] = r > 0 ? derivative / r : Real(0);
+      r_min = std::min(r_min, r);
     }
+    if (nearest) nearest[i] = r_min;
     Real boundary = 0;
     Vec<D> gradient = Vec<D>::Zero();  // sum_b V_b gradW_ib, see boundary_volume_gradient
     for (Index e = w.boundary_neighbors.offset[i]; e < w.boundary_neighbors.offset[i + 1]; ++e) {

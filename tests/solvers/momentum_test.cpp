@@ -65,6 +65,48 @@ TEST(SolverMomentum, VslsphGradHStepsConserveMomentum2D) {
 TEST(SolverMomentum, VslsphGradHStepsConserveMomentum3D) {
   check_steps_conserve_momentum<3>(HUpdateRule::kReference, true);
 }
+// "tension_form": "stretched" sets each particle's allowed tension from its own nearest
+// neighbour, so neighbours differ in it; the pair force (p_i + p_j) stays equal and opposite.
+template <int D>
+void check_stretched_tension_conserves_momentum() {
+  World<D> w = test::random_cloud<D>(D == 2 ? 300 : 600, D == 2 ? 0.25 : 0.15, 0.01, 0.9, 1.2);
+  EquationOfState eos;
+  eos.kind = EquationOfState::Kind::kLinear;
+  eos.speed_of_sound = 10;
+  eos.stiffness = w.rest_density * 100;
+  eos.exponent = 1;
+  eos.tension_limit = 2000;
+  eos.tension_form = EquationOfState::TensionForm::kStretched;
+  eos.rest_spacing = 2 * w.particle_radius;
+  HBounds bounds;
+  bounds.min_factor = 0.7;
+  Vslsph<D> solver(eos, HUpdateRule::kReference, bounds, /*predicted_density=*/true, /*grad_h_force=*/true);
+  const Vec<D> p0 = test::total_momentum(w);
+  double scale = 0;
+  for (std::size_t i = 0; i < w.fluid.size(); ++i) scale += w.fluid.mass[i] * w.fluid.v[i].norm();
+  int none = 0, partial = 0, full = 0;  // under-dense particles by the tension they were allowed
+  for (int s = 0; s < 20; ++s) {
+    solver.step(w, 1e-3);
+    for (std::size_t i = 0; i < w.fluid.size(); ++i) {
+      if (w.fluid.rho[i] >= w.rest_density) continue;
+      const double p = w.fluid.p[i];
+      none += p == 0;
+      full += p == -eos.tension_limit;
+      partial += p < 0 && p > -eos.tension_limit;
+    }
+  }
+  // All three kinds occur, so that neighbours do differ in their allowed tension.
+  EXPECT_GT(none, 0);
+  EXPECT_GT(partial, 0);
+  EXPECT_GT(full, 0);
+  const Vec<D> dp = test::total_momentum(w) - p0;
+  EXPECT_LT(dp.norm(), 1e-13 * scale) << D << "D stretched tension: momentum change " << dp.transpose()
+                                      << " of sum m|v| " << scale;
+}
+
+TEST(SolverMomentum, StretchedTensionConservesMomentum2D) { check_stretched_tension_conserves_momentum<2>(); }
+TEST(SolverMomentum, StretchedTensionConservesMomentum3D) { check_stretched_tension_conserves_momentum<3>(); }
+
 TEST(SolverMomentum, VslsphIncrementalConservesMomentum2D) {
   check_steps_conserve_momentum<2>(HUpdateRule::kIncremental);
 }

@@ -83,6 +83,7 @@ SplashResult run_dam_break(const std::string& method, const std::string& solver_
 // without it the same runs leave 30 and 27 loose, which the test also checks, so
 // that the bound can fail.
 constexpr int kLooseBound = 22;
+constexpr int kStretchedLooseBound = 30;
 
 class Splash2D : public testing::TestWithParam<const char*> {};
 TEST_P(Splash2D, TensionLimitKeepsTheRunUpJetTogether) {
@@ -94,6 +95,14 @@ TEST_P(Splash2D, TensionLimitKeepsTheRunUpJetTogether) {
   // the mechanical energy at 0.8 s within 5 % of the clamped run's.
   EXPECT_NEAR(with.front_m, without.front_m, 0.02);
   EXPECT_NEAR(with.energy_j, without.energy_j, 0.05 * without.energy_j);
+  // "tension_form": "stretched" keeps only the tension of a stretched spacing, and so only part
+  // of the effect: measured 28 loose with either solver, against 33 (WCSPH) and 36 (VSLSPH)
+  // clamped and 16 / 11 with the uniform limit.
+  const SplashResult stretched = run_dam_break(GetParam(), R"(, "tension_limit": 1000, "tension_form": "stretched")");
+  EXPECT_LE(stretched.loose, kStretchedLooseBound);
+  EXPECT_GT(without.loose, kStretchedLooseBound);
+  EXPECT_NEAR(stretched.front_m, without.front_m, 0.02);
+  EXPECT_NEAR(stretched.energy_j, without.energy_j, 0.05 * without.energy_j);
 }
 INSTANTIATE_TEST_SUITE_P(Solvers, Splash2D, testing::Values("wcsph", "vslsph"));
 
@@ -166,6 +175,80 @@ TEST(TensionLimit, BadValuesAreErrorsNamingTheField) {
   expect_input_error(R"({"clamp_negative_pressure": false, "tension_limit": {"fraction": 0.5}})",
                      "solver.tension_limit", "needs \"clamp_negative_pressure\": true");
 }
+
+// "tension_form": "stretched" (issue 9, the pouring tank's jet): tension only as far as the
+// nearest neighbour's distance shows the spacing stretched.
+TEST(TensionLimit, StretchedFormAllowsTensionOnlyForAStretchedSpacing) {
+  const EquationOfState eos =
+      eos_of_column(0.2, R"({"speed_of_sound": 20, "tension_limit": 500, "tension_form": "stretched"})");
+  ASSERT_EQ(eos.tension_form, EquationOfState::TensionForm::kStretched);
+  // Half the rest density from a cut-off kernel, the nearest neighbour at the rest spacing or
+  // closer (m / d^D >= rho0): no tension, where the uniform form gives -500 Pa.
+  EXPECT_DOUBLE_EQ(eos.pressure(500, 1000), 0.0);
+  EXPECT_DOUBLE_EQ(eos.pressure(500, 1500), 0.0);
+  EXPECT_DOUBLE_EQ(eos.pressure(500), -500.0);
+  // Spacing stretched by a little: the EOS tension of the spacing's density, k (rho_s / rho0 - 1).
+  EXPECT_NEAR(eos.pressure(500, 1000 * (1 - 1e-6)), -0.4, 1e-6);
+  // Stretched far (or no neighbour at all, m / d^D = 0): the limit.
+  EXPECT_DOUBLE_EQ(eos.pressure(500, 800), -500.0);
+  EXPECT_DOUBLE_EQ(eos.pressure(500, 0), -500.0);
+  // Never more tension than the density itself gives, and compression as before.
+  EXPECT_NEAR(eos.pressure(1000 * (1 - 1e-6), 0), -0.4, 1e-6);
+  EXPECT_NEAR(eos.pressure(1000 * (1 + 1e-3), 1000), 400.0, 1e-6);
+  EXPECT_NEAR(eos.pressure(1000 * (1 + 1e-3), 0), 400.0, 1e-6);
+  // The uniform form ignores the spacing.
+  const EquationOfState uniform = eos_of_column(0.2, R"({"speed_of_sound": 20, "tension_limit": 500})");
+  EXPECT_DOUBLE_EQ(uniform.pressure(500, 1000), -500.0);
+  expect_input_error(R"({"tension_limit": 500, "tension_form": "surface"})", "solver.tension_form", "stretched");
+}
+
+struct BarResult {
+  double nearest_min = 0;  // m, the closest pair at the end
+  double speed_max = 0;    // m/s
+};
+
+// A bar 5 particles thick (2D: a strip, 0.1 m x 0.4 m, r = 1 cm) on its lattice at rest
+// spacing, no gravity, no walls, for 0.1 s: nothing stretches it, but every particle's kernel
+// reaches past its surface, so its summation density is below rest density throughout (as
+// the pouring tank's emitted 5 x 5 bar, docs/solvers.md, "tension_form").
+BarResult run_bar(const std::string& method, const std::string& solver_extra) {
+  const std::string text =
+      R"({"name": "bar", "dimension": 2, "particle_radius": 0.01, "gravity": [0, 0],
+          "domain": {"min": [-0.5, -0.5], "max": [0.9, 0.6]}, "fluid": [{"box": {"min": [0, 0], "max": [0.4, 0.1]}}],
+          "time": {"end": 0.1, "fps": 10, "cfl": 0.4, "dt_max": 0.002},
+          "solver": {"method": ")" + method + R"(", "speed_of_sound": 20)" + solver_extra + R"(}})";
+  Simulation<2> sim(parse_scene(text, "bar.json"));
+  FrameAccumulator acc;
+  sim.advance_to(0.1, &acc);
+  const World<2>& w = sim.world();
+  BarResult r;
+  r.nearest_min = 1e9;
+  for (std::size_t i = 0; i < w.fluid.size(); ++i) {
+    r.speed_max = std::max(r.speed_max, w.fluid.v[i].norm());
+    for (std::size_t j = i + 1; j < w.fluid.size(); ++j)
+      r.nearest_min = std::min(r.nearest_min, (w.fluid.x[i] - w.fluid.x[j]).norm());
+  }
+  std::printf("bar %s%s: nearest pair %.4f m, fastest %.3f m/s at 0.1 s\n", method.c_str(), solver_extra.c_str(),
+              r.nearest_min, r.speed_max);
+  return r;
+}
+
+class TensionBar : public testing::TestWithParam<const char*> {};
+TEST_P(TensionBar, ABarAtRestSpacingIsNotPulledIn) {
+  // 1 kPa (2D: N/m), about a tenth of the bar's cut-off-kernel deficit in the EOS.
+  const BarResult stretched = run_bar(GetParam(), R"(, "tension_limit": 1000, "tension_form": "stretched")");
+  const BarResult uniform = run_bar(GetParam(), R"(, "tension_limit": 1000)");
+  const BarResult clamped = run_bar(GetParam(), "");
+  // Stretched form: the bar stays on its lattice (spacing 2 cm) and at rest, as with the clamp.
+  EXPECT_GT(stretched.nearest_min, 0.019);
+  EXPECT_LT(stretched.speed_max, 0.05);
+  EXPECT_NEAR(stretched.nearest_min, clamped.nearest_min, 1e-4);
+  // Today's form pulls every particle in at -1 kPa: pairs close up and the bar moves, so the
+  // two bounds above can fail.
+  EXPECT_LT(uniform.nearest_min, 0.019) << "the uniform limit did not pull the bar in: the test tests nothing";
+  EXPECT_GT(uniform.speed_max, 0.05);
+}
+INSTANTIATE_TEST_SUITE_P(Solvers, TensionBar, testing::Values("wcsph", "vslsph"));
 
 TEST(TensionLimit, NeedsTheClamp) {
   const std::string scene_text = R"({"dimension": 2, "particle_radius": 0.01,

@@ -155,14 +155,13 @@ StepReport Vslsph<D>::step(World<D>& w, Real dt_limit_s) {
   update_smoothing_lengths(w);
   update_neighbors(w);
   const bool grad_h = force_ == PressureForce::kGradH;
+  w.track_nearest_fluid = eos_.tension_form == EquationOfState::TensionForm::kStretched;
   density_.save(w);
   if (grad_h) compute_gather_density(w, &grad_h_);
   else compute_density(w);
   density_.restore(w);
   FluidParticles<D>& f = w.fluid;
-  const std::ptrdiff_t n = std::ptrdiff_t(f.size());
-#pragma omp parallel for schedule(static)
-  for (std::ptrdiff_t i = 0; i < n; ++i) f.p[i] = eos_.pressure(f.rho[i]);
+  compute_pressures(w, eos_);
   compute_nonpressure_acceleration(w);
   if (grad_h) add_grad_h_pressure_acceleration(w, &grad_h_);
   else if (force_ == PressureForce::kEq17) add_eq17_pressure_acceleration(w);

@@ -35,7 +35,7 @@
 // gradient (sim/effects/viscosity_standard.h).
 //
 // Scene parameters ("solver": {"method": "vslsph", ...}):
-//   eos, speed_of_sound | stiffness, exponent, clamp_negative_pressure, tension_limit
+//   eos, speed_of_sound | stiffness, exponent, clamp_negative_pressure, tension_limit, tension_form
 //                   as WCSPH (sim/solvers/wcsph/wcsph.h), but eos defaults to "linear" (the paper's)
 //   h_update        "reference" (default) | "recurrence" | "incremental": the reading of Eq. 16
 //   h_density       "predicted" (default) | "last": the density rho' Eq. 16 reads.

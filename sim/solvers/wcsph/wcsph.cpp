@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 #include "sim/sph_ops.h"
 
@@ -50,9 +51,47 @@ Real reference_speed(const Scene& scene) {
 
 Real default_speed_of_sound(const Scene& scene) { return std::max(Real(10) * reference_speed(scene), Real(1)); }
 
-Real EquationOfState::pressure(Real rho) const {
-  const Real ratio = rho / rest_density;
-  return clamp(kind == Kind::kTait ? stiffness * (std::pow(ratio, exponent) - 1) : stiffness * (ratio - 1));
+namespace {
+Real unclamped_pressure(const EquationOfState& eos, Real rho) {
+  const Real ratio = rho / eos.rest_density;
+  return eos.kind == EquationOfState::Kind::kTait ? eos.stiffness * (std::pow(ratio, eos.exponent) - 1)
+                                                  : eos.stiffness * (ratio - 1);
+}
+}  // namespace
+
+Real EquationOfState::pressure(Real rho) const { return clamp(unclamped_pressure(*this, rho)); }
+
+Real EquationOfState::pressure(Real rho, Real spacing_density) const {
+  const Real p = unclamped_pressure(*this, rho);
+  if (tension_form == TensionForm::kUniform || !clamp_negative || p >= 0) return clamp(p);
+  // Tension only for stretching the spacing shows: none for a particle whose nearest
+  // neighbour is at or inside the rest spacing, however low its kernel sum.
+  const Real allowed = spacing_density >= rest_density
+                           ? Real(0)
+                           : std::min(tension_limit, -unclamped_pressure(*this, spacing_density));
+  return std::max(p, -allowed);
+}
+
+template <int D>
+void compute_pressures(World<D>& w, const EquationOfState& eos) {
+  FluidParticles<D>& f = w.fluid;
+  const std::ptrdiff_t n = std::ptrdiff_t(f.size());
+  if (eos.tension_form == EquationOfState::TensionForm::kUniform) {
+#pragma omp parallel for schedule(static)
+    for (std::ptrdiff_t i = 0; i < n; ++i) f.p[i] = eos.pressure(f.rho[i]);
+    return;
+  }
+  if (w.nearest_fluid_m.size() != f.size())
+    throw std::logic_error("compute_pressures: \"stretched\" needs the density pass's nearest distances");
+  const Real* nearest = w.nearest_fluid_m.data();
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t i = 0; i < n; ++i) {
+    // rho0 (s / d)^D: rho0 at the rest spacing, 0 without a neighbour (d infinite).
+    const Real ratio = eos.rest_spacing / nearest[i];
+    Real ratio_pow = 1;
+    for (int k = 0; k < D; ++k) ratio_pow *= ratio;
+    f.p[i] = eos.pressure(f.rho[i], eos.rest_density * ratio_pow);
+  }
 }
 
 Real EquationOfState::clamp(Real p) const { return clamp_negative ? std::max(p, Real(0) - tension_limit) : p; }
@@ -127,6 +166,7 @@ Real read_tension_limit(JsonObject& params, const Scene& scene) {
 EquationOfState EquationOfState::read(JsonObject& params, const Scene& scene, const char* default_kind) {
   EquationOfState eos;
   eos.rest_density = scene.rest_density;
+  eos.rest_spacing = scene.spacing();
   eos.kind = params.choice("eos", default_kind, {"tait", "linear"}) == "tait" ? Kind::kTait : Kind::kLinear;
   eos.exponent = params.positive("exponent", 7);
   if (eos.kind == Kind::kLinear) {
@@ -135,6 +175,9 @@ EquationOfState EquationOfState::read(JsonObject& params, const Scene& scene, co
   }
   eos.clamp_negative = params.boolean("clamp_negative_pressure", true);
   eos.tension_limit = read_tension_limit(params, scene);
+  eos.tension_form = params.choice("tension_form", "uniform", {"uniform", "stretched"}) == "stretched"
+                         ? TensionForm::kStretched
+                         : TensionForm::kUniform;
   if (!eos.clamp_negative && eos.tension_limit > 0)
     params.fail("tension_limit", "bounds the clamp; it needs \"clamp_negative_pressure\": true");
   if (params.has("stiffness") && params.has("speed_of_sound"))
@@ -191,13 +234,11 @@ Wcsph<D>::Wcsph(JsonObject& params, const Scene& scene)
 template <int D>
 StepReport Wcsph<D>::step(World<D>& w, Real dt_limit_s) {
   update_neighbors(w);
+  w.track_nearest_fluid = eos_.tension_form == EquationOfState::TensionForm::kStretched;
   density_.save(w);
   compute_density(w);
   density_.restore(w);
-  FluidParticles<D>& f = w.fluid;
-  const std::ptrdiff_t n = std::ptrdiff_t(f.size());
-#pragma omp parallel for schedule(static)
-  for (std::ptrdiff_t i = 0; i < n; ++i) f.p[i] = eos_.pressure(f.rho[i]);
+  compute_pressures(w, eos_);
   compute_nonpressure_acceleration(w);
   const bool adami = boundary_pressure_ == BoundaryPressure::kAdami;
   if (adami) adami_boundary_term(w, eos_, &boundary_term_);
@@ -209,6 +250,8 @@ StepReport Wcsph<D>::step(World<D>& w, Real dt_limit_s) {
   return report;
 }
 
+template void compute_pressures<2>(World<2>&, const EquationOfState&);
+template void compute_pressures<3>(World<3>&, const EquationOfState&);
 template void add_pressure_acceleration<2>(World<2>&, const std::vector<Real>*);
 template void add_pressure_acceleration<3>(World<3>&, const std::vector<Real>*);
 template void adami_boundary_term<2>(const World<2>&, const EquationOfState&, std::vector<Real>*);

@@ -15,6 +15,12 @@
 //                    pulls the summation density's under-dense free surface in (docs/solvers.md, "Splash");
 //                    or {"fraction": f}: f rho0 U^2 / 2 (tension_pressure_scale), the same pull relative
 //                    to the flow's own pressures whatever the scene's size
+//   tension_form     "uniform" (default): every particle below rest density may reach -tension_limit;
+//                    "stretched": only as much tension as the particle's spacing shows stretching:
+//                    the nearest fluid neighbour's distance d against the rest spacing s = 2 r,
+//                    as the EOS pressure of rho_s = rho0 (s / d)^D, bounded by tension_limit. A particle at rest
+//                    spacing whose density is low only because its kernel is cut off (a thin jet, a
+//                    free surface) gets none (docs/solvers.md, "tension_form").
 //   boundary_pressure "akinci" (default) | "adami": the wall term (BoundaryPressure below)
 //   density          "summation" (default) | "continuity"; density_diffusion {"model", "delta"}
 //                    (sim/density_diffusion.h)
@@ -41,14 +47,24 @@ struct EquationOfState {
   Real speed_of_sound = 0;   ///< c, m/s (derived from stiffness when given)
   bool clamp_negative = true;
   Real tension_limit = 0;    ///< Pa: with clamp_negative, p >= -tension_limit
+  /// "tension_form": where the tension limit applies (see above).
+  enum class TensionForm { kUniform, kStretched } tension_form = TensionForm::kUniform;
+  Real rest_spacing = 0;     ///< m, the scene's lattice spacing 2 r ("stretched" measures against it)
 
   Real pressure(Real rho) const;
+  /// The pressure of a particle of density rho whose spacing implies the density
+  /// spacing_density = rho0 (rest_spacing / d)^D (kg/m^D; d its nearest fluid neighbour's
+  /// distance; 0 without one).
+  /// "uniform": pressure(rho). "stretched": the tension is the least of the EOS's at rho,
+  /// the EOS's at spacing_density (none when spacing_density >= rho0) and tension_limit.
+  Real pressure(Real rho, Real spacing_density) const;
   /// The clamp on a pressure p (Pa): max(p, -tension_limit) with clamp_negative, else p.
   /// The EOS and the Adami wall pressure both go through it.
   Real clamp(Real p) const;
   /// The inverse, rho(p) in kg/m^D (p > -stiffness for Tait).
   Real density(Real p) const;
-  /// Reads eos, speed_of_sound | stiffness, exponent, clamp_negative_pressure, tension_limit.
+  /// Reads eos, speed_of_sound | stiffness, exponent, clamp_negative_pressure, tension_limit,
+  /// tension_form.
   static EquationOfState read(JsonObject& params, const Scene& scene, const char* default_kind);
 };
 
@@ -73,6 +89,11 @@ Real tension_pressure_scale(const Scene& scene);
 /// without, Akinci's single term (see above).
 template <int D>
 void add_pressure_acceleration(World<D>& world, const std::vector<Real>* boundary_term = nullptr);
+
+/// world.fluid.p from world.fluid.rho by the EOS; with "tension_form": "stretched" also from each
+/// particle's nearest fluid neighbour (World::nearest_fluid_m of the last density pass).
+template <int D>
+void compute_pressures(World<D>& world, const EquationOfState& eos);
 
 /// The wall treatment of WCSPH and VSLSPH, scene key "boundary_pressure":
 ///   "akinci" (default)  the single term above: energy-conserving, pressure above hydrostatic
