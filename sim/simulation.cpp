@@ -370,7 +370,7 @@ MemoryUse Simulation<D>::memory_use() const {
   const World<D>& w = world_;
   MemoryUse m;
   m.particles = fluid_heap_bytes(w.fluid) + fluid_heap_bytes(state_before_) + heap_bytes(x_before_) +
-                heap_bytes(w.scratch) + heap_bytes(w.nearest_fluid_m);
+                heap_bytes(w.scratch) + heap_bytes(w.near_spacing_m);
   m.boundary = heap_bytes(w.boundary.x) + heap_bytes(w.boundary.h) + heap_bytes(w.boundary.volume) +
                w.boundary_grid.heap_bytes();
   m.neighbor_lists = w.fluid_neighbors.heap_bytes() + w.boundary_neighbors.heap_bytes();

@@ -82,15 +82,15 @@ void compute_density(World<D>& w) {
   w.boundary_gradient.resize(f.size());
   PairFactor* const fluid_factor = w.fluid_grad_factor.data();
   PairFactor* const boundary_factor = w.boundary_grad_factor.data();
-  if (w.track_nearest_fluid) w.nearest_fluid_m.resize(f.size());
-  Real* const nearest = w.track_nearest_fluid ? w.nearest_fluid_m.data() : nullptr;
+  if (w.track_near_spacing) w.near_spacing_m.resize(f.size());
+  Real* const near_spacing = w.track_near_spacing ? w.near_spacing_m.data() : nullptr;
 #pragma omp parallel for schedule(static)
   for (std::ptrdiff_t i = 0; i < n; ++i) {
     const Real hi = f.h[i];
     const auto ci = kernel.radius(hi);
     const Vec<D> xi = f.x[i];
     Real rho = f.mass[i] * kernel.self_value(hi);
-    Real r_min = std::numeric_limits<Real>::infinity();
+    Real r_min = std::numeric_limits<Real>::infinity(), r_2nd = r_min;
     for (Index e = w.fluid_neighbors.offset[i]; e < w.fluid_neighbors.offset[i + 1]; ++e) {
       const Index j = w.fluid_neighbors.index[e];
       const Real r = (xi - f.x[j]).norm();
@@ -98,9 +98,10 @@ void compute_density(World<D>& w) {
       kernel.pair_value_and_derivative(r, ci, f.h[j], &value, &derivative);
       rho += f.mass[j] * value;
       fluid_factor[e] = r > 0 ? derivative / r : Real(0);
-      r_min = std::min(r_min, r);
+      if (r < r_min) { r_2nd = r_min; r_min = r; } else if (r < r_2nd) r_2nd = r;
     }
-    if (nearest) nearest[i] = r_min;
+    // The mean of the two nearest (the nearest alone if it is the only one).
+    if (near_spacing) near_spacing[i] = std::isfinite(r_2nd) ? Real(0.5) * (r_min + r_2nd) : r_min;
     Real boundary = 0;
     Vec<D> gradient = Vec<D>::Zero();  // sum_b V_b gradW_ib, see boundary_volume_gradient
     for (Index e = w.boundary_neighbors.offset[i]; e < w.boundary_neighbors.offset[i + 1]; ++e) {

@@ -81,12 +81,13 @@ struct World {
   /// Scratch of the force loops, one value per fluid particle (kept from step
   /// to step so that a step allocates nothing).
   std::vector<Real> scratch;
-  /// With track_nearest_fluid (set by a solver whose tension limit reads it, "tension_form":
+  /// With track_near_spacing (set by a solver whose tension limit reads it, "tension_form":
   /// "stretched"), compute_density and compute_gather_density write each fluid particle's
-  /// distance to its nearest fluid neighbour, m (infinity if none), from the distances the
-  /// density pass already computes; otherwise it stays empty.
-  bool track_nearest_fluid = false;
-  std::vector<Real> nearest_fluid_m;
+  /// local spacing, m: the mean distance of its two nearest fluid neighbours (the nearest's
+  /// if it has one, infinity if none), from the distances the density pass computes anyway;
+  /// otherwise it stays empty.
+  bool track_near_spacing = false;
+  std::vector<Real> near_spacing_m;
   Real neighbor_search_s = 0;        ///< wall time spent in update_neighbors, accumulated, s
   /// Parts of neighbor_search_s, accumulated, s: the fluid grid's build, the
   /// grid searches (fluid and boundary lists) and the filters of candidate lists.

@@ -83,7 +83,7 @@ SplashResult run_dam_break(const std::string& method, const std::string& solver_
 // without it the same runs leave 30 and 27 loose, which the test also checks, so
 // that the bound can fail.
 constexpr int kLooseBound = 22;
-constexpr int kStretchedLooseBound = 30;
+constexpr int kStretchedLooseBound = 25;
 
 class Splash2D : public testing::TestWithParam<const char*> {};
 TEST_P(Splash2D, TensionLimitKeepsTheRunUpJetTogether) {
@@ -95,9 +95,9 @@ TEST_P(Splash2D, TensionLimitKeepsTheRunUpJetTogether) {
   // the mechanical energy at 0.8 s within 5 % of the clamped run's.
   EXPECT_NEAR(with.front_m, without.front_m, 0.02);
   EXPECT_NEAR(with.energy_j, without.energy_j, 0.05 * without.energy_j);
-  // "tension_form": "stretched" keeps only the tension of a stretched spacing, and so only part
-  // of the effect: measured 28 loose with either solver, against 33 (WCSPH) and 36 (VSLSPH)
-  // clamped and 16 / 11 with the uniform limit.
+  // "tension_form": "stretched" keeps only the tension of a stretched spacing, and most of the
+  // effect: measured 20 (WCSPH) and 13 (VSLSPH) loose, against 33 and 36 clamped and 16 and 11
+  // with the uniform limit (the nearest neighbour alone as the spacing left 28 and 28).
   const SplashResult stretched = run_dam_break(GetParam(), R"(, "tension_limit": 1000, "tension_form": "stretched")");
   EXPECT_LE(stretched.loose, kStretchedLooseBound);
   EXPECT_GT(without.loose, kStretchedLooseBound);
@@ -177,19 +177,19 @@ TEST(TensionLimit, BadValuesAreErrorsNamingTheField) {
 }
 
 // "tension_form": "stretched" (issue 9, the pouring tank's jet): tension only as far as the
-// nearest neighbour's distance shows the spacing stretched.
+// local spacing (two nearest neighbours) shows the fluid stretched.
 TEST(TensionLimit, StretchedFormAllowsTensionOnlyForAStretchedSpacing) {
   const EquationOfState eos =
       eos_of_column(0.2, R"({"speed_of_sound": 20, "tension_limit": 500, "tension_form": "stretched"})");
   ASSERT_EQ(eos.tension_form, EquationOfState::TensionForm::kStretched);
-  // Half the rest density from a cut-off kernel, the nearest neighbour at the rest spacing or
-  // closer (m / d^D >= rho0): no tension, where the uniform form gives -500 Pa.
+  // Half the rest density from a cut-off kernel, the local spacing at the rest spacing or
+  // closer (rho0 (s / d)^D >= rho0): no tension, where the uniform form gives -500 Pa.
   EXPECT_DOUBLE_EQ(eos.pressure(500, 1000), 0.0);
   EXPECT_DOUBLE_EQ(eos.pressure(500, 1500), 0.0);
   EXPECT_DOUBLE_EQ(eos.pressure(500), -500.0);
   // Spacing stretched by a little: the EOS tension of the spacing's density, k (rho_s / rho0 - 1).
   EXPECT_NEAR(eos.pressure(500, 1000 * (1 - 1e-6)), -0.4, 1e-6);
-  // Stretched far (or no neighbour at all, m / d^D = 0): the limit.
+  // Stretched far (or no neighbour at all, rho0 (s / d)^D = 0): the limit.
   EXPECT_DOUBLE_EQ(eos.pressure(500, 800), -500.0);
   EXPECT_DOUBLE_EQ(eos.pressure(500, 0), -500.0);
   // Never more tension than the density itself gives, and compression as before.

@@ -46,8 +46,8 @@ void compute_gather_density(World<D>& w, GradHTerms* t) {
   resize_with_slack(t->boundary_factor, wall_pairs);
   t->omega.resize(f.size());
   w.boundary_gradient.resize(f.size());
-  if (w.track_nearest_fluid) w.nearest_fluid_m.resize(f.size());
-  Real* const nearest = w.track_nearest_fluid ? w.nearest_fluid_m.data() : nullptr;
+  if (w.track_near_spacing) w.near_spacing_m.resize(f.size());
+  Real* const near_spacing = w.track_near_spacing ? w.near_spacing_m.data() : nullptr;
   PairFactor* const averaged = w.fluid_grad_factor.data();
   PairFactor* const averaged_wall = w.boundary_grad_factor.data();
   PairFactor* const own = t->own_factor.data();
@@ -61,11 +61,11 @@ void compute_gather_density(World<D>& w, GradHTerms* t) {
     const Real self = kernel.self_value(hi);
     Real rho = f.mass[i] * self;
     Real drho_dh = -f.mass[i] * Real(D) * self;  // times 1/h_i below
-    Real r_min = std::numeric_limits<Real>::infinity();
+    Real r_min = std::numeric_limits<Real>::infinity(), r_2nd = r_min;
     for (Index e = w.fluid_neighbors.offset[i]; e < w.fluid_neighbors.offset[i + 1]; ++e) {
       const Index j = w.fluid_neighbors.index[e];
       const Real r = (xi - f.x[j]).norm();
-      r_min = std::min(r_min, r);
+      if (r < r_min) { r_2nd = r_min; r_min = r; } else if (r < r_2nd) r_2nd = r;
       const PairTerms p = pair_terms(kernel, r, ci, f.h[j]);
       rho += f.mass[j] * p.w_own;
       drho_dh -= f.mass[j] * p.dh_term;
@@ -86,7 +86,8 @@ void compute_gather_density(World<D>& w, GradHTerms* t) {
       averaged_gradient += (b.volume[k] * averaged_wall[e]) * xib;
     }
     w.boundary_gradient[i] = averaged_gradient;
-    if (nearest) nearest[i] = r_min;
+    // The mean of the two nearest (the nearest alone if it is the only one).
+    if (near_spacing) near_spacing[i] = std::isfinite(r_2nd) ? Real(0.5) * (r_min + r_2nd) : r_min;
     f.rho[i] = rho + w.rest_density * wall;
     drho_dh = (drho_dh + w.rest_density * dwall_dh) / hi;
     t->omega[i] = std::max(Real(1) - t->dh_drho[i] * drho_dh, kMinOmega);

@@ -155,7 +155,7 @@ StepReport Vslsph<D>::step(World<D>& w, Real dt_limit_s) {
   update_smoothing_lengths(w);
   update_neighbors(w);
   const bool grad_h = force_ == PressureForce::kGradH;
-  w.track_nearest_fluid = eos_.tension_form == EquationOfState::TensionForm::kStretched;
+  w.track_near_spacing = eos_.tension_form == EquationOfState::TensionForm::kStretched;
   density_.save(w);
   if (grad_h) compute_gather_density(w, &grad_h_);
   else compute_density(w);

@@ -64,8 +64,8 @@ Real EquationOfState::pressure(Real rho) const { return clamp(unclamped_pressure
 Real EquationOfState::pressure(Real rho, Real spacing_density) const {
   const Real p = unclamped_pressure(*this, rho);
   if (tension_form == TensionForm::kUniform || !clamp_negative || p >= 0) return clamp(p);
-  // Tension only for stretching the spacing shows: none for a particle whose nearest
-  // neighbour is at or inside the rest spacing, however low its kernel sum.
+  // Tension only for stretching the spacing shows: none for a particle whose two nearest
+  // neighbours are at or inside the rest spacing on average, however low its kernel sum.
   const Real allowed = spacing_density >= rest_density
                            ? Real(0)
                            : std::min(tension_limit, -unclamped_pressure(*this, spacing_density));
@@ -81,13 +81,13 @@ void compute_pressures(World<D>& w, const EquationOfState& eos) {
     for (std::ptrdiff_t i = 0; i < n; ++i) f.p[i] = eos.pressure(f.rho[i]);
     return;
   }
-  if (w.nearest_fluid_m.size() != f.size())
-    throw std::logic_error("compute_pressures: \"stretched\" needs the density pass's nearest distances");
-  const Real* nearest = w.nearest_fluid_m.data();
+  if (w.near_spacing_m.size() != f.size())
+    throw std::logic_error("compute_pressures: \"stretched\" needs the density pass's near spacings");
+  const Real* spacing = w.near_spacing_m.data();
 #pragma omp parallel for schedule(static)
   for (std::ptrdiff_t i = 0; i < n; ++i) {
     // rho0 (s / d)^D: rho0 at the rest spacing, 0 without a neighbour (d infinite).
-    const Real ratio = eos.rest_spacing / nearest[i];
+    const Real ratio = eos.rest_spacing / spacing[i];
     Real ratio_pow = 1;
     for (int k = 0; k < D; ++k) ratio_pow *= ratio;
     f.p[i] = eos.pressure(f.rho[i], eos.rest_density * ratio_pow);
@@ -234,7 +234,7 @@ Wcsph<D>::Wcsph(JsonObject& params, const Scene& scene)
 template <int D>
 StepReport Wcsph<D>::step(World<D>& w, Real dt_limit_s) {
   update_neighbors(w);
-  w.track_nearest_fluid = eos_.tension_form == EquationOfState::TensionForm::kStretched;
+  w.track_near_spacing = eos_.tension_form == EquationOfState::TensionForm::kStretched;
   density_.save(w);
   compute_density(w);
   density_.restore(w);

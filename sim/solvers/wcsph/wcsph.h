@@ -17,10 +17,11 @@
 //                    to the flow's own pressures whatever the scene's size
 //   tension_form     "uniform" (default): every particle below rest density may reach -tension_limit;
 //                    "stretched": only as much tension as the particle's spacing shows stretching:
-//                    the nearest fluid neighbour's distance d against the rest spacing s = 2 r,
-//                    as the EOS pressure of rho_s = rho0 (s / d)^D, bounded by tension_limit. A particle at rest
-//                    spacing whose density is low only because its kernel is cut off (a thin jet, a
-//                    free surface) gets none (docs/solvers.md, "tension_form").
+//                    its local spacing d (the mean distance of its two nearest fluid neighbours)
+//                    against the rest spacing s = 2 r, as the EOS pressure of rho_s = rho0 (s / d)^D,
+//                    bounded by tension_limit. A particle at rest spacing whose density is low only
+//                    because its kernel is cut off (a thin jet, a free surface) gets none
+//                    (docs/solvers.md, "tension_form").
 //   boundary_pressure "akinci" (default) | "adami": the wall term (BoundaryPressure below)
 //   density          "summation" (default) | "continuity"; density_diffusion {"model", "delta"}
 //                    (sim/density_diffusion.h)
@@ -53,8 +54,8 @@ struct EquationOfState {
 
   Real pressure(Real rho) const;
   /// The pressure of a particle of density rho whose spacing implies the density
-  /// spacing_density = rho0 (rest_spacing / d)^D (kg/m^D; d its nearest fluid neighbour's
-  /// distance; 0 without one).
+  /// spacing_density = rho0 (rest_spacing / d)^D (kg/m^D; d its local spacing,
+  /// World::near_spacing_m; 0 without a neighbour).
   /// "uniform": pressure(rho). "stretched": the tension is the least of the EOS's at rho,
   /// the EOS's at spacing_density (none when spacing_density >= rho0) and tension_limit.
   Real pressure(Real rho, Real spacing_density) const;
@@ -91,7 +92,7 @@ template <int D>
 void add_pressure_acceleration(World<D>& world, const std::vector<Real>* boundary_term = nullptr);
 
 /// world.fluid.p from world.fluid.rho by the EOS; with "tension_form": "stretched" also from each
-/// particle's nearest fluid neighbour (World::nearest_fluid_m of the last density pass).
+/// particle's nearest fluid neighbour (World::near_spacing_m of the last density pass).
 template <int D>
 void compute_pressures(World<D>& world, const EquationOfState& eos);
 
