@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <functional>
+#include <limits>
 #include <vector>
 #include <string>
 
@@ -83,7 +84,7 @@ SplashResult run_dam_break(const std::string& method, const std::string& solver_
 // without it the same runs leave 30 and 27 loose, which the test also checks, so
 // that the bound can fail.
 constexpr int kLooseBound = 22;
-constexpr int kStretchedLooseBound = 25;
+constexpr int kStretchedLooseBound = 29;
 
 class Splash2D : public testing::TestWithParam<const char*> {};
 TEST_P(Splash2D, TensionLimitKeepsTheRunUpJetTogether) {
@@ -95,9 +96,9 @@ TEST_P(Splash2D, TensionLimitKeepsTheRunUpJetTogether) {
   // the mechanical energy at 0.8 s within 5 % of the clamped run's.
   EXPECT_NEAR(with.front_m, without.front_m, 0.02);
   EXPECT_NEAR(with.energy_j, without.energy_j, 0.05 * without.energy_j);
-  // "tension_form": "stretched" keeps only the tension of a stretched spacing, and most of the
-  // effect: measured 20 (WCSPH) and 13 (VSLSPH) loose, against 33 and 36 clamped and 16 and 11
-  // with the uniform limit (the nearest neighbour alone as the spacing left 28 and 28).
+  // "tension_form": "stretched" keeps only the tension of a stretched spacing, and part of the
+  // effect: measured 26 (WCSPH) and 24 (VSLSPH) loose, against 33 and 36 clamped and 16 and 11
+  // with the uniform limit (docs/solvers.md, "tension_form").
   const SplashResult stretched = run_dam_break(GetParam(), R"(, "tension_limit": 1000, "tension_form": "stretched")");
   EXPECT_LE(stretched.loose, kStretchedLooseBound);
   EXPECT_GT(without.loose, kStretchedLooseBound);
@@ -182,24 +183,36 @@ TEST(TensionLimit, StretchedFormAllowsTensionOnlyForAStretchedSpacing) {
   const EquationOfState eos =
       eos_of_column(0.2, R"({"speed_of_sound": 20, "tension_limit": 500, "tension_form": "stretched"})");
   ASSERT_EQ(eos.tension_form, EquationOfState::TensionForm::kStretched);
+  const double inf = std::numeric_limits<double>::infinity();
   // Half the rest density from a cut-off kernel, the local spacing at the rest spacing or
-  // closer (rho0 (s / d)^D >= rho0): no tension, where the uniform form gives -500 Pa.
-  EXPECT_DOUBLE_EQ(eos.pressure(500, 1000), 0.0);
-  EXPECT_DOUBLE_EQ(eos.pressure(500, 1500), 0.0);
+  // closer: no tension, where the uniform form gives -500 Pa.
+  EXPECT_DOUBLE_EQ(eos.pressure(500, 1.0), 0.0);
+  EXPECT_DOUBLE_EQ(eos.pressure(500, 0.7), 0.0);
   EXPECT_DOUBLE_EQ(eos.pressure(500), -500.0);
-  // Spacing stretched by a little: the EOS tension of the spacing's density, k (rho_s / rho0 - 1).
-  EXPECT_NEAR(eos.pressure(500, 1000 * (1 - 1e-6)), -0.4, 1e-6);
-  // Stretched far (or no neighbour at all, rho0 (s / d)^D = 0): the limit.
-  EXPECT_DOUBLE_EQ(eos.pressure(500, 800), -500.0);
-  EXPECT_DOUBLE_EQ(eos.pressure(500, 0), -500.0);
+  // Stretched by a quarter: a quarter of the limit (tension_stretch 1: the whole limit at d = 2 s).
+  EXPECT_NEAR(eos.pressure(500, 1.25), -125.0, 1e-9);
+  // Stretched to twice the spacing or more (no neighbour at all: infinite): the limit.
+  EXPECT_DOUBLE_EQ(eos.pressure(500, 2.0), -500.0);
+  EXPECT_DOUBLE_EQ(eos.pressure(500, inf), -500.0);
   // Never more tension than the density itself gives, and compression as before.
-  EXPECT_NEAR(eos.pressure(1000 * (1 - 1e-6), 0), -0.4, 1e-6);
-  EXPECT_NEAR(eos.pressure(1000 * (1 + 1e-3), 1000), 400.0, 1e-6);
-  EXPECT_NEAR(eos.pressure(1000 * (1 + 1e-3), 0), 400.0, 1e-6);
+  EXPECT_NEAR(eos.pressure(1000 * (1 - 1e-6), inf), -0.4, 1e-6);
+  EXPECT_NEAR(eos.pressure(1000 * (1 + 1e-3), 1.0), 400.0, 1e-6);
+  EXPECT_NEAR(eos.pressure(1000 * (1 + 1e-3), inf), 400.0, 1e-6);
+  // tension_stretch sets the ramp's length.
+  const EquationOfState short_ramp = eos_of_column(
+      0.2, R"({"speed_of_sound": 20, "tension_limit": 500, "tension_form": "stretched", "tension_stretch": 0.1})");
+  EXPECT_NEAR(short_ramp.pressure(500, 1.05), -250.0, 1e-9);
+  EXPECT_DOUBLE_EQ(short_ramp.pressure(500, 1.1), -500.0);
   // The uniform form ignores the spacing.
   const EquationOfState uniform = eos_of_column(0.2, R"({"speed_of_sound": 20, "tension_limit": 500})");
-  EXPECT_DOUBLE_EQ(uniform.pressure(500, 1000), -500.0);
+  EXPECT_DOUBLE_EQ(uniform.pressure(500, 1.0), -500.0);
   expect_input_error(R"({"tension_limit": 500, "tension_form": "surface"})", "solver.tension_form", "stretched");
+  expect_input_error(R"({"tension_limit": 500, "tension_stretch": 0.5})", "solver.tension_stretch",
+                     "only \"tension_form\": \"stretched\"");
+  expect_input_error(R"({"tension_limit": 500, "tension_form": "stretched", "tension_stretch": 0})",
+                     "solver.tension_stretch", "> 0");
+  expect_input_error(R"({"tension_limit": 500, "tension_form": "stretched", "tension_stretch": -1})",
+                     "solver.tension_stretch", ">");
 }
 
 struct BarResult {

@@ -61,15 +61,15 @@ Real unclamped_pressure(const EquationOfState& eos, Real rho) {
 
 Real EquationOfState::pressure(Real rho) const { return clamp(unclamped_pressure(*this, rho)); }
 
-Real EquationOfState::pressure(Real rho, Real spacing_density) const {
+Real EquationOfState::pressure(Real rho, Real spacing_ratio) const {
   const Real p = unclamped_pressure(*this, rho);
   if (tension_form == TensionForm::kUniform || !clamp_negative || p >= 0) return clamp(p);
   // Tension only for stretching the spacing shows: none for a particle whose two nearest
-  // neighbours are at or inside the rest spacing on average, however low its kernel sum.
-  const Real allowed = spacing_density >= rest_density
-                           ? Real(0)
-                           : std::min(tension_limit, -unclamped_pressure(*this, spacing_density));
-  return std::max(p, -allowed);
+  // neighbours are at or inside the rest spacing on average, however low its kernel sum;
+  // a ramp, not a step, so that a spacing jittering about s does not switch the whole limit
+  // on and off from step to step (measured to pump energy into the pouring tank's pool).
+  const Real share = std::clamp((spacing_ratio - 1) / tension_stretch, Real(0), Real(1));
+  return std::max(p, -tension_limit * share);
 }
 
 template <int D>
@@ -85,13 +85,7 @@ void compute_pressures(World<D>& w, const EquationOfState& eos) {
     throw std::logic_error("compute_pressures: \"stretched\" needs the density pass's near spacings");
   const Real* spacing = w.near_spacing_m.data();
 #pragma omp parallel for schedule(static)
-  for (std::ptrdiff_t i = 0; i < n; ++i) {
-    // rho0 (s / d)^D: rho0 at the rest spacing, 0 without a neighbour (d infinite).
-    const Real ratio = eos.rest_spacing / spacing[i];
-    Real ratio_pow = 1;
-    for (int k = 0; k < D; ++k) ratio_pow *= ratio;
-    f.p[i] = eos.pressure(f.rho[i], eos.rest_density * ratio_pow);
-  }
+  for (std::ptrdiff_t i = 0; i < n; ++i) f.p[i] = eos.pressure(f.rho[i], spacing[i] / eos.rest_spacing);
 }
 
 Real EquationOfState::clamp(Real p) const { return clamp_negative ? std::max(p, Real(0) - tension_limit) : p; }
@@ -178,6 +172,10 @@ EquationOfState EquationOfState::read(JsonObject& params, const Scene& scene, co
   eos.tension_form = params.choice("tension_form", "uniform", {"uniform", "stretched"}) == "stretched"
                          ? TensionForm::kStretched
                          : TensionForm::kUniform;
+  if (params.has("tension_stretch") && eos.tension_form != TensionForm::kStretched)
+    params.fail("tension_stretch", "only \"tension_form\": \"stretched\" has a stretch");
+  eos.tension_stretch = params.positive("tension_stretch", 1);
+  if (!(eos.tension_stretch > 0)) params.fail("tension_stretch", "expected a number > 0 (a stretch d / s - 1)");
   if (!eos.clamp_negative && eos.tension_limit > 0)
     params.fail("tension_limit", "bounds the clamp; it needs \"clamp_negative_pressure\": true");
   if (params.has("stiffness") && params.has("speed_of_sound"))

@@ -18,10 +18,11 @@
 //   tension_form     "uniform" (default): every particle below rest density may reach -tension_limit;
 //                    "stretched": only as much tension as the particle's spacing shows stretching:
 //                    its local spacing d (the mean distance of its two nearest fluid neighbours)
-//                    against the rest spacing s = 2 r, as the EOS pressure of rho_s = rho0 (s / d)^D,
-//                    bounded by tension_limit. A particle at rest spacing whose density is low only
-//                    because its kernel is cut off (a thin jet, a free surface) gets none
-//                    (docs/solvers.md, "tension_form").
+//                    against the rest spacing s = 2 r; none for d <= s, the limit from
+//                    d >= (1 + tension_stretch) s, linear between. A particle at rest spacing whose
+//                    density is low only because its kernel is cut off (a thin jet, a free surface)
+//                    gets none (docs/solvers.md, "tension_form").
+//   tension_stretch  > 0, default 1: with "stretched", the stretch d / s - 1 that gets the whole limit
 //   boundary_pressure "akinci" (default) | "adami": the wall term (BoundaryPressure below)
 //   density          "summation" (default) | "continuity"; density_diffusion {"model", "delta"}
 //                    (sim/density_diffusion.h)
@@ -51,21 +52,21 @@ struct EquationOfState {
   /// "tension_form": where the tension limit applies (see above).
   enum class TensionForm { kUniform, kStretched } tension_form = TensionForm::kUniform;
   Real rest_spacing = 0;     ///< m, the scene's lattice spacing 2 r ("stretched" measures against it)
+  Real tension_stretch = 1;  ///< "stretched": the stretch d / s - 1 from which the whole limit applies
 
   Real pressure(Real rho) const;
-  /// The pressure of a particle of density rho whose spacing implies the density
-  /// spacing_density = rho0 (rest_spacing / d)^D (kg/m^D; d its local spacing,
-  /// World::near_spacing_m; 0 without a neighbour).
-  /// "uniform": pressure(rho). "stretched": the tension is the least of the EOS's at rho,
-  /// the EOS's at spacing_density (none when spacing_density >= rho0) and tension_limit.
-  Real pressure(Real rho, Real spacing_density) const;
+  /// The pressure of a particle of density rho and local spacing d = spacing_ratio x rest_spacing
+  /// (World::near_spacing_m; infinite without a neighbour). "uniform": pressure(rho).
+  /// "stretched": the tension is the lesser of the EOS's at rho and tension_limit times
+  /// (spacing_ratio - 1) / tension_stretch, that factor clamped to [0, 1].
+  Real pressure(Real rho, Real spacing_ratio) const;
   /// The clamp on a pressure p (Pa): max(p, -tension_limit) with clamp_negative, else p.
   /// The EOS and the Adami wall pressure both go through it.
   Real clamp(Real p) const;
   /// The inverse, rho(p) in kg/m^D (p > -stiffness for Tait).
   Real density(Real p) const;
   /// Reads eos, speed_of_sound | stiffness, exponent, clamp_negative_pressure, tension_limit,
-  /// tension_form.
+  /// tension_form, tension_stretch.
   static EquationOfState read(JsonObject& params, const Scene& scene, const char* default_kind);
 };
 
