@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <string>
 #include <type_traits>
@@ -81,6 +82,29 @@ const std::vector<KernelRadius>& update_kernel_radius(World<D>& w) {
 #pragma omp parallel for schedule(static)
   for (std::ptrdiff_t i = 0; i < n; ++i) radius[i] = w.kernel.radius(w.fluid.h[i]);
   return radius;
+}
+
+template <int D>
+void update_near_spacing(World<D>& w) {
+  if (!w.track_near_spacing) return;
+  const FluidParticles<D>& f = w.fluid;
+  w.near_spacing_m.resize(f.size());
+  const std::ptrdiff_t n = std::ptrdiff_t(f.size());
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t i = 0; i < n; ++i) {
+    Real nearest = std::numeric_limits<Real>::infinity(), second = nearest;
+    for (Index e = w.fluid_neighbors.offset[i]; e < w.fluid_neighbors.offset[i + 1]; ++e) {
+      const Real r = (f.x[i] - f.x[w.fluid_neighbors.index[e]]).norm();
+      if (r < nearest) {
+        second = nearest;
+        nearest = r;
+      } else if (r < second) {
+        second = r;
+      }
+    }
+    // The mean of the two nearest (the nearest alone if it is the only one).
+    w.near_spacing_m[i] = std::isfinite(second) ? Real(0.5) * (nearest + second) : nearest;
+  }
 }
 
 namespace {
@@ -164,6 +188,7 @@ void compute_density(World<D>& w) {
     w.boundary_gradient[i] = gradient;
     f.rho[i] = rho + w.rest_density * boundary;
   }
+  update_near_spacing(w);
 }
 
 template <int D>
@@ -272,6 +297,7 @@ Real mean_compression_error(const std::vector<Real>& rho, Real rest_density) {
   template void update_neighbors<D>(World<D>&);                         \
   template void compute_density<D>(World<D>&);                          \
   template const std::vector<KernelRadius>& update_kernel_radius<D>(World<D>&); \
+  template void update_near_spacing<D>(World<D>&);                      \
   template void compute_nonpressure_acceleration<D>(World<D>&);         \
   template Real max_speed<D>(const World<D>&);                          \
   template Real cfl_time_step<D>(const World<D>&, Real, Real);          \

@@ -19,6 +19,12 @@ void update_neighbors(World<D>& world);
 template <int D>
 const std::vector<KernelRadius>& update_kernel_radius(World<D>& world);
 
+/// With world.track_near_spacing, fills world.near_spacing_m (see there) from
+/// the fluid lists; otherwise nothing. The density passes call it: the
+/// stretched tension form costs its pass over the pairs only where a scene names it.
+template <int D>
+void update_near_spacing(World<D>& world);
+
 /// rho_i = m_i W(0, h_i) + sum_j m_j W_ij + sum_b rho0 V_b W_ib, with the pair
 /// kernel averaged over h_i and h_j (Akinci et al. 2012 boundary term).
 template <int D>

@@ -84,6 +84,13 @@ struct World {
   /// Scratch of the force loops, one value per fluid particle (kept from step
   /// to step so that a step allocates nothing).
   std::vector<Real> scratch;
+  /// With track_near_spacing (set by a solver whose tension limit reads it, "tension_form":
+  /// "stretched"), compute_density and compute_gather_density write each fluid particle's
+  /// local spacing, m: the mean distance of its two nearest fluid neighbours (the nearest's
+  /// if it has one, infinity if none), in one more pass over the lists (update_near_spacing);
+  /// otherwise it stays empty and costs nothing.
+  bool track_near_spacing = false;
+  std::vector<Real> near_spacing_m;
   Real neighbor_search_s = 0;        ///< wall time spent in update_neighbors, accumulated, s
   /// Parts of neighbor_search_s, accumulated, s: the fluid grid's build, the
   /// grid searches (fluid and boundary lists) and the filters of candidate lists.

@@ -130,6 +130,7 @@ void compute_gather_density(World<D>& w, GradHTerms* t) {
     drho_dh = (drho_dh + w.rest_density * dwall_dh) / hi;
     t->omega[i] = std::max(Real(1) - t->dh_drho[i] * drho_dh, kMinOmega);
   }
+  update_near_spacing(w);
 }
 
 template <int D>

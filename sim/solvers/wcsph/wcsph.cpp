@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 #include "sim/sph_ops.h"
 
@@ -50,9 +51,41 @@ Real reference_speed(const Scene& scene) {
 
 Real default_speed_of_sound(const Scene& scene) { return std::max(Real(10) * reference_speed(scene), Real(1)); }
 
-Real EquationOfState::pressure(Real rho) const {
-  const Real ratio = rho / rest_density;
-  return clamp(kind == Kind::kTait ? stiffness * (std::pow(ratio, exponent) - 1) : stiffness * (ratio - 1));
+namespace {
+Real unclamped_pressure(const EquationOfState& eos, Real rho) {
+  const Real ratio = rho / eos.rest_density;
+  return eos.kind == EquationOfState::Kind::kTait ? eos.stiffness * (std::pow(ratio, eos.exponent) - 1)
+                                                  : eos.stiffness * (ratio - 1);
+}
+}  // namespace
+
+Real EquationOfState::pressure(Real rho) const { return clamp(unclamped_pressure(*this, rho)); }
+
+Real EquationOfState::pressure(Real rho, Real spacing_ratio) const {
+  const Real p = unclamped_pressure(*this, rho);
+  if (tension_form == TensionForm::kUniform || !clamp_negative || p >= 0) return clamp(p);
+  // Tension only for stretching the spacing shows: none for a particle whose two nearest
+  // neighbours are at or inside the rest spacing on average, however low its kernel sum;
+  // a ramp, not a step, so that a spacing jittering about s does not switch the whole limit
+  // on and off from step to step (measured to pump energy into the pouring tank's pool).
+  const Real share = std::clamp((spacing_ratio - 1) / tension_stretch, Real(0), Real(1));
+  return std::max(p, -tension_limit * share);
+}
+
+template <int D>
+void compute_pressures(World<D>& w, const EquationOfState& eos) {
+  FluidParticles<D>& f = w.fluid;
+  const std::ptrdiff_t n = std::ptrdiff_t(f.size());
+  if (eos.tension_form == EquationOfState::TensionForm::kUniform) {
+#pragma omp parallel for schedule(static)
+    for (std::ptrdiff_t i = 0; i < n; ++i) f.p[i] = eos.pressure(f.rho[i]);
+    return;
+  }
+  if (w.near_spacing_m.size() != f.size())
+    throw std::logic_error("compute_pressures: \"stretched\" needs the density pass's near spacings");
+  const Real* spacing = w.near_spacing_m.data();
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t i = 0; i < n; ++i) f.p[i] = eos.pressure(f.rho[i], spacing[i] / eos.rest_spacing);
 }
 
 Real EquationOfState::clamp(Real p) const { return clamp_negative ? std::max(p, Real(0) - tension_limit) : p; }
@@ -127,6 +160,7 @@ Real read_tension_limit(JsonObject& params, const Scene& scene) {
 EquationOfState EquationOfState::read(JsonObject& params, const Scene& scene, const char* default_kind) {
   EquationOfState eos;
   eos.rest_density = scene.rest_density;
+  eos.rest_spacing = scene.spacing();
   eos.kind = params.choice("eos", default_kind, {"tait", "linear"}) == "tait" ? Kind::kTait : Kind::kLinear;
   eos.exponent = params.positive("exponent", 7);
   if (eos.kind == Kind::kLinear) {
@@ -135,6 +169,13 @@ EquationOfState EquationOfState::read(JsonObject& params, const Scene& scene, co
   }
   eos.clamp_negative = params.boolean("clamp_negative_pressure", true);
   eos.tension_limit = read_tension_limit(params, scene);
+  eos.tension_form = params.choice("tension_form", "uniform", {"uniform", "stretched"}) == "stretched"
+                         ? TensionForm::kStretched
+                         : TensionForm::kUniform;
+  if (params.has("tension_stretch") && eos.tension_form != TensionForm::kStretched)
+    params.fail("tension_stretch", "only \"tension_form\": \"stretched\" has a stretch");
+  eos.tension_stretch = params.positive("tension_stretch", 1);
+  if (!(eos.tension_stretch > 0)) params.fail("tension_stretch", "expected a number > 0 (a stretch d / s - 1)");
   if (!eos.clamp_negative && eos.tension_limit > 0)
     params.fail("tension_limit", "bounds the clamp; it needs \"clamp_negative_pressure\": true");
   if (params.has("stiffness") && params.has("speed_of_sound"))
@@ -191,13 +232,11 @@ Wcsph<D>::Wcsph(JsonObject& params, const Scene& scene)
 template <int D>
 StepReport Wcsph<D>::step(World<D>& w, Real dt_limit_s) {
   update_neighbors(w);
+  w.track_near_spacing = eos_.tension_form == EquationOfState::TensionForm::kStretched;
   density_.save(w);
   compute_density(w);
   density_.restore(w);
-  FluidParticles<D>& f = w.fluid;
-  const std::ptrdiff_t n = std::ptrdiff_t(f.size());
-#pragma omp parallel for schedule(static)
-  for (std::ptrdiff_t i = 0; i < n; ++i) f.p[i] = eos_.pressure(f.rho[i]);
+  compute_pressures(w, eos_);
   compute_nonpressure_acceleration(w);
   const bool adami = boundary_pressure_ == BoundaryPressure::kAdami;
   if (adami) adami_boundary_term(w, eos_, &boundary_term_);
@@ -209,6 +248,8 @@ StepReport Wcsph<D>::step(World<D>& w, Real dt_limit_s) {
   return report;
 }
 
+template void compute_pressures<2>(World<2>&, const EquationOfState&);
+template void compute_pressures<3>(World<3>&, const EquationOfState&);
 template void add_pressure_acceleration<2>(World<2>&, const std::vector<Real>*);
 template void add_pressure_acceleration<3>(World<3>&, const std::vector<Real>*);
 template void adami_boundary_term<2>(const World<2>&, const EquationOfState&, std::vector<Real>*);
