@@ -127,6 +127,22 @@ inline std::array<Real, N> sum_entries(Index begin, Index end, Body&& body) {
   return total;
 }
 
+/// The distance r = |x_i - x_j| to neighbour j (or eight, J = Index8) and 1/r,
+/// 0 for coincident points; x holds D coordinates per particle. Both are
+/// computed, then selected, so that no division sits under a condition.
+template <int D, typename R, typename J>
+inline std::array<R, 2> distance_and_inverse(const Vec<D>& xi, const Real* x, J j) {
+  const R dx = R(xi[0]) - gather<D, 0>(x, j), dy = R(xi[1]) - gather<D, 1>(x, j);
+  R r2 = dx * dx + dy * dy;
+  if constexpr (D == 3) {
+    const R dz = R(xi[2]) - gather<D, 2>(x, j);
+    r2 += dz * dz;
+  }
+  const R r = sqrt(r2);
+  const auto apart = r > R(Real(0));
+  return {r, select(apart, R(Real(1)), R(Real(0))) / select(apart, r, R(Real(1)))};
+}
+
 /// The neighbour index (or eight of them) of entry e, for the number type R.
 template <typename R>
 inline auto neighbor_indices(const Index* index, Index e) {

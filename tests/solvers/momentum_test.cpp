@@ -28,14 +28,20 @@ TEST(SolverMomentum, PairForcesCancel3D) { check_pair_forces_cancel<3>(); }
 
 // Whole VSLSPH steps, h updated every step (reference reading with bounds that
 // let h fall and rise), no gravity, no walls: momentum changes by round-off only.
-template <int D>
-void check_steps_conserve_momentum(HUpdateRule rule, bool grad_h_force = false) {
-  World<D> w = test::random_cloud<D>(D == 2 ? 300 : 600, D == 2 ? 0.25 : 0.15, 0.01, 0.9, 1.2);
+// A stiff linear EOS for the whole-step momentum checks below.
+EquationOfState linear_eos(Real rest_density) {
   EquationOfState eos;
   eos.kind = EquationOfState::Kind::kLinear;
   eos.speed_of_sound = 10;
-  eos.stiffness = w.rest_density * 100;
+  eos.stiffness = rest_density * 100;
   eos.exponent = 1;
+  return eos;
+}
+
+template <int D>
+void check_steps_conserve_momentum(HUpdateRule rule, bool grad_h_force = false) {
+  World<D> w = test::random_cloud<D>(D == 2 ? 300 : 600, D == 2 ? 0.25 : 0.15, 0.01, 0.9, 1.2);
+  EquationOfState eos = linear_eos(w.rest_density);
   eos.clamp_negative = false;
   HBounds bounds;
   bounds.min_factor = 0.7;
@@ -70,11 +76,7 @@ TEST(SolverMomentum, VslsphGradHStepsConserveMomentum3D) {
 template <int D>
 void check_stretched_tension_conserves_momentum() {
   World<D> w = test::random_cloud<D>(D == 2 ? 300 : 600, D == 2 ? 0.25 : 0.15, 0.01, 0.9, 1.2);
-  EquationOfState eos;
-  eos.kind = EquationOfState::Kind::kLinear;
-  eos.speed_of_sound = 10;
-  eos.stiffness = w.rest_density * 100;
-  eos.exponent = 1;
+  EquationOfState eos = linear_eos(w.rest_density);
   eos.tension_limit = 2000;
   eos.tension_form = EquationOfState::TensionForm::kStretched;
   eos.rest_spacing = 2 * w.particle_radius;

@@ -44,16 +44,7 @@ std::array<Real, 2> fluid_pair_sums(const Real* x, const Real* mass, const Real*
     using R = std::decay_t<decltype(sums[0])>;
     using simd::gather;
     const auto j = simd::neighbor_indices<R>(index, e);
-    const R dx = R(xi[0]) - gather<D, 0>(x, j), dy = R(xi[1]) - gather<D, 1>(x, j);
-    R r2 = dx * dx + dy * dy;
-    if constexpr (D == 3) {
-      const R dz = R(xi[2]) - gather<D, 2>(x, j);
-      r2 += dz * dz;
-    }
-    const R r = simd::sqrt(r2);
-    // Every value is computed, then selected: no division under a condition.
-    const auto apart = r > R(Real(0));
-    const R inv_r = simd::select(apart, R(Real(1)), R(Real(0))) / simd::select(apart, r, R(Real(1)));
+    const auto [r, inv_r] = simd::distance_and_inverse<D, R>(xi, x, j);
     const R qi = r * R(ci.inv_h);
     const R wi = R(ci.norm) * Kernel<D>::template shape_value<K>(qi);
     const R dwi = R(ci.norm_over_h) * Kernel<D>::template shape_slope<K>(qi);
