@@ -1,8 +1,8 @@
 #pragma once
 // Eight pair entries at a time, written once.
 //
-// The pair loops (density, forces, viscosity) read their neighbours through an
-// index list, so the compiler does not vectorise them. With AVX-512 a loop
+// The pair loops read their neighbours through an index list, so the compiler
+// does not vectorise them. With AVX-512 a loop
 // body written as a template on its number type runs as Real8 (eight doubles
 // in one register, neighbour data gathered by index) over whole groups of
 // eight entries, and as Real over the rest. Both instantiations perform the
@@ -37,19 +37,12 @@ inline Real gather(const Real* base, Index j) {
   return base[std::size_t(Stride) * j + Offset];
 }
 inline void store(float* out, Real value) { *out = float(value); }
-/// A stored float factor (or eight), widened: load<Real> or load<Real8>.
-template <typename R>
-inline R load(const float* in);
-template <>
-inline Real load<Real>(const float* in) {
-  return Real(*in);
-}
 inline Real sum(Real a) { return a; }
 
 #ifdef VSLSPH_GATHER_AVX512
 // ---- eight lanes -----------------------------------------------------------
 // Every lane on, through the masked intrinsics: GCC 12's unmasked _mm512_max_pd,
-// _mm512_sqrt_pd, _mm512_cvtpd_ps, _mm512_cvtps_pd and _mm512_i32gather_pd warn of their
+// _mm512_sqrt_pd, _mm512_cvtpd_ps and _mm512_i32gather_pd warn of their
 // undefined pass-through sources.
 inline constexpr __mmask8 kAll = 0xFF;
 
@@ -88,10 +81,6 @@ inline Real8 gather(const Real* base, Index8 j) {
   return Real8(_mm512_mask_i32gather_pd(_mm512_setzero_pd(), kAll, k, base + Offset, 8));
 }
 inline void store(float* out, Real8 value) { _mm256_storeu_ps(out, _mm512_maskz_cvtpd_ps(kAll, value.v)); }
-template <>
-inline Real8 load<Real8>(const float* in) {
-  return Real8(_mm512_maskz_cvtps_pd(kAll, _mm256_loadu_ps(in)));
-}
 /// The lanes' sum, in lane order.
 inline Real sum(Real8 a) {
   alignas(64) Real lanes[8];
