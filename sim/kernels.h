@@ -11,6 +11,7 @@
 // every pair interaction is symmetric and forces are equal and opposite.
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <string_view>
 
@@ -173,6 +174,15 @@ class Kernel {
     } else {
       return R(Real(-20)) * q * (f * f * f);
     }
+  }
+
+  /// W(r, h) and dW/dr from the constants of one support radius (Radius's
+  /// inv_h, norm and norm_over_h), for the kind K and the number type R: the
+  /// pair loops' evaluation, broadcast for particle i or gathered for eight j.
+  template <KernelKind K, typename R>
+  static std::array<R, 2> value_and_derivative_at(R r, R inv_h, R norm, R norm_over_h) {
+    const R q = r * inv_h;
+    return {norm * shape_value<K>(q), norm_over_h * shape_slope<K>(q)};
   }
 
  private:

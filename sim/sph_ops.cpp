@@ -122,12 +122,10 @@ Real fluid_density_sum(const Real* x, const Real* mass, const Real* radius, cons
     using simd::gather;
     const auto j = simd::neighbor_indices<R>(index, e);
     const auto [r, inv_r] = simd::distance_and_inverse<D, R>(xi, x, j);
-    const R qi = r * R(ci.inv_h);
-    const R wi = R(ci.norm) * Kernel<D>::template shape_value<K>(qi);
-    const R dwi = R(ci.norm_over_h) * Kernel<D>::template shape_slope<K>(qi);
-    const R qj = r * gather<4, 1>(radius, j);
-    const R wj = gather<4, 2>(radius, j) * Kernel<D>::template shape_value<K>(qj);
-    const R dwj = gather<4, 3>(radius, j) * Kernel<D>::template shape_slope<K>(qj);
+    const auto [wi, dwi] =
+        Kernel<D>::template value_and_derivative_at<K>(r, R(ci.inv_h), R(ci.norm), R(ci.norm_over_h));
+    const auto [wj, dwj] = Kernel<D>::template value_and_derivative_at<K>(
+        r, gather<4, 1>(radius, j), gather<4, 2>(radius, j), gather<4, 3>(radius, j));
     const auto same_h = gather<4, 0>(radius, j) == R(ci.h);
     const R w_pair = simd::select(same_h, wi, R(Real(0.5)) * (wi + wj));
     const R dw_pair = simd::select(same_h, dwi, R(Real(0.5)) * (dwi + dwj));

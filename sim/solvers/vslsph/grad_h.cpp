@@ -45,12 +45,11 @@ std::array<Real, 2> fluid_pair_sums(const Real* x, const Real* mass, const Real*
     using simd::gather;
     const auto j = simd::neighbor_indices<R>(index, e);
     const auto [r, inv_r] = simd::distance_and_inverse<D, R>(xi, x, j);
-    const R qi = r * R(ci.inv_h);
-    const R wi = R(ci.norm) * Kernel<D>::template shape_value<K>(qi);
-    const R dwi = R(ci.norm_over_h) * Kernel<D>::template shape_slope<K>(qi);
-    const R hj = gather<4, 0>(radius, j), inv_hj = gather<4, 1>(radius, j), norm_over_hj = gather<4, 3>(radius, j);
-    const auto same_h = hj == R(ci.h);
-    const R dwj = simd::select(same_h, dwi, norm_over_hj * Kernel<D>::template shape_slope<K>(r * inv_hj));
+    const auto [wi, dwi] =
+        Kernel<D>::template value_and_derivative_at<K>(r, R(ci.inv_h), R(ci.norm), R(ci.norm_over_h));
+    const auto same_h = gather<4, 0>(radius, j) == R(ci.h);
+    const R dwj_own = gather<4, 3>(radius, j) * Kernel<D>::template shape_slope<K>(r * gather<4, 1>(radius, j));
+    const R dwj = simd::select(same_h, dwi, dwj_own);
     const R mean = R(Real(0.5)) * (dwi + dwj);
     const R m = gather(mass, j);
     sums[0] += m * wi;
