@@ -23,22 +23,32 @@ struct Block {
   CellGrid<3> grid;
 };
 
-Block make_block(bool one_big_h) {
+Block make_block(bool one_big_h, bool jittered = false) {
   Block b;
   const int n = 48;
   const Real spacing = 0.02, h0 = 0.04;  // m
+  std::uint32_t state = 12345;
+  const auto uniform = [&state] {  // in [0, 1): a fixed LCG, the same block every run
+    state = state * 1664525u + 1013904223u;
+    return Real(state >> 8) / Real(1 << 24);
+  };
   for (int k = 0; k < n; ++k)
     for (int j = 0; j < n; ++j)
-      for (int i = 0; i < n; ++i) b.x.push_back(Vec<3>(i * spacing, j * spacing, k * spacing));
+      for (int i = 0; i < n; ++i) {
+        Vec<3> p(i * spacing, j * spacing, k * spacing);
+        if (jittered)
+          for (int d = 0; d < 3; ++d) p[d] += Real(0.3) * spacing * (2 * uniform() - 1);
+        b.x.push_back(p);
+      }
   b.h.assign(b.x.size(), h0);
+  if (jittered)
+    for (Real& h : b.h) h = h0 * (1 + Real(0.05) * uniform());
   if (one_big_h) b.h[0] = Real(1.5) * h0;
   b.grid.build(b.x, b.h);
   return b;
 }
 
-void run(benchmark::State& state, bool one_big_h, Real skin_fraction) {
-  static Block uniform = make_block(false), big = make_block(true);
-  Block& b = one_big_h ? big : uniform;
+void run_block(benchmark::State& state, Block& b, Real skin_fraction) {
   NeighborSearch<3> search;
   NeighborLists lists;
   const Real margin = skin_fraction * b.grid.max_radius();
@@ -50,7 +60,19 @@ void run(benchmark::State& state, bool one_big_h, Real skin_fraction) {
       benchmark::Counter(n * 1e-9, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
 
+void run(benchmark::State& state, bool one_big_h, Real skin_fraction) {
+  static Block uniform = make_block(false), big = make_block(true);
+  run_block(state, one_big_h ? big : uniform, skin_fraction);
+}
+
+void run_jittered(benchmark::State& state, Real skin_fraction) {
+  static Block jittered = make_block(false, true);
+  run_block(state, jittered, skin_fraction);
+}
+
 void BM_FindUniform(benchmark::State& s) { run(s, false, 0); }
+void BM_FindJittered(benchmark::State& s) { run_jittered(s, 0); }
+void BM_FindSkinJittered(benchmark::State& s) { run_jittered(s, Real(0.15)); }
 void BM_FindOneBigH(benchmark::State& s) { run(s, true, 0); }
 void BM_FindSkinUniform(benchmark::State& s) { run(s, false, Real(0.15)); }
 void BM_FindSkinOneBigH(benchmark::State& s) { run(s, true, Real(0.15)); }
@@ -58,6 +80,8 @@ BENCHMARK(BM_FindUniform)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 BENCHMARK(BM_FindOneBigH)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 BENCHMARK(BM_FindSkinUniform)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 BENCHMARK(BM_FindSkinOneBigH)->Unit(benchmark::kMillisecond)->MinTime(1.0);
+BENCHMARK(BM_FindJittered)->Unit(benchmark::kMillisecond)->MinTime(1.0);
+BENCHMARK(BM_FindSkinJittered)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 
 }  // namespace
 }  // namespace vslsph
