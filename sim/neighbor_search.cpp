@@ -100,18 +100,34 @@ void CellGrid<D>::build(const VecArray<D>& x, const std::vector<Real>& h, Real m
   dilate_scratch_.resize(cells);
   std::size_t stride = 1;
   for (int d = 0; d < D; ++d) {
-    const long dim = dims_[d];
-    const std::size_t s = stride;
-#pragma omp parallel for schedule(static)
-    for (std::ptrdiff_t c = 0; c < n_cells; ++c) {
-      const long k = long((std::size_t(c) / s) % std::size_t(dim));
-      const long a = std::max(0L, k - R), b = std::min(dim - 1, k + R);
-      float m = 0;
-      for (long q = a; q <= b; ++q) m = std::max(m, near_max_h_[std::size_t(c) + std::size_t(q - k) * s]);
-      dilate_scratch_[std::size_t(c)] = m;
-    }
+    dilate_along_axis(near_max_h_.data(), dilate_scratch_.data(), cells, stride, std::size_t(dims_[d]),
+                      std::size_t(R));
     near_max_h_.swap(dilate_scratch_);
-    stride *= std::size_t(dim);
+    stride *= std::size_t(dims_[d]);
+  }
+}
+
+template <int D>
+void CellGrid<D>::dilate_along_axis(const float* in, float* out, std::size_t cells, std::size_t stride,
+                                    std::size_t dim, std::size_t reach) {
+  // The table is blocks of dim slices, a slice being `stride` contiguous cells
+  // (one per combination of the lower axes). Shifting a block by q slices
+  // compares whole contiguous runs, so the inner loops stream memory and
+  // vectorise; a loop over cells with the window inside read the z axis at a
+  // stride of a whole xy plane and took most of a build (issue 14).
+  const std::size_t block = stride * dim;
+  const std::ptrdiff_t blocks = std::ptrdiff_t(cells / block);
+  const std::size_t r = std::min(reach, dim - 1);
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t b = 0; b < blocks; ++b) {
+    const float* const src = in + std::size_t(b) * block;
+    float* const dst = out + std::size_t(b) * block;
+    std::copy(src, src + block, dst);
+    for (std::size_t q = 1; q <= r; ++q) {
+      const std::size_t shift = q * stride, span = block - shift;
+      for (std::size_t c = 0; c < span; ++c) dst[c] = std::max(dst[c], src[c + shift]);  // slice k from k + q
+      for (std::size_t c = 0; c < span; ++c) dst[c + shift] = std::max(dst[c + shift], src[c]);  // k + q from k
+    }
   }
 }
 
