@@ -16,6 +16,7 @@
 #include "sim/scene.h"
 #include "sim/simulation.h"
 #include "sim/solver.h"
+#include "tests/temp_dir.h"
 
 namespace vslsph {
 namespace {
@@ -91,7 +92,7 @@ TEST(EffectRegistry, StageTimesAddUpToTheSteps) {
 // End to end through the simulate stage: the stats.csv header on disk.
 TEST(EffectRegistry, StatsCsvColumnsFollowTheScene) {
   namespace fs = std::filesystem;
-  const fs::path dir = fs::temp_directory_path() / "vslsph_effect_registry_test";
+  const fs::path dir = test::temp_path("effect_registry_test");
   for (const auto& [effects, expect_column] :
        {std::pair<std::string, bool>{"", false}, {R"({"viscosity": {"nu": 1e-4}})", true}}) {
     fs::remove_all(dir);

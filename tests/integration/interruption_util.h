@@ -18,6 +18,7 @@
 #include <string>
 #include <thread>
 #include <vector>
+#include "tests/temp_dir.h"
 
 namespace vslsph::test {
 namespace fs = std::filesystem;
@@ -30,7 +31,7 @@ inline std::string slurp(const fs::path& p) {
 }
 
 inline fs::path fresh_dir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("vslsph_int_" + std::to_string(::getpid())) / name;
+  const fs::path dir = vslsph::test::temp_path("int") / name;
   fs::remove_all(dir);
   fs::create_directories(dir);
   return dir;

@@ -14,6 +14,7 @@
 #include <string>
 
 #include <unistd.h>
+#include "tests/temp_dir.h"
 
 namespace {
 
@@ -69,7 +70,7 @@ Probe ffprobe(const std::string& mp4) {
 }
 
 fs::path fresh_dir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("vslsph_" + name + "_" + std::to_string(::getpid()));
+  const fs::path dir = vslsph::test::temp_path(name);
   fs::remove_all(dir);
   fs::create_directories(dir);
   return dir;

@@ -11,6 +11,7 @@
 #include <fstream>
 #include <sstream>
 #include <thread>
+#include "tests/temp_dir.h"
 
 namespace {
 namespace fs = std::filesystem;
@@ -31,7 +32,7 @@ std::string slurp(const fs::path& p) {
 }
 
 fs::path scratch(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("vslsph_it_" + std::to_string(::getpid())) / name;
+  const fs::path dir = vslsph::test::temp_path("it") / name;
   fs::remove_all(dir);
   fs::create_directories(dir);
   return dir;

@@ -9,17 +9,14 @@
 #include <string>
 
 #include "sim/mesh/triangle_mesh.h"
+#include "tests/temp_dir.h"
 
 namespace vslsph::test {
 
 /// A fresh empty folder under the system temp dir, named after the running test.
 inline std::filesystem::path temp_folder() {
   const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  const std::filesystem::path dir = std::filesystem::temp_directory_path() /
-                                    (std::string("vslsph_mesh_") + info->test_suite_name() + "_" + info->name());
-  std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir);
-  return dir;
+  return test::fresh_temp_dir(std::string("mesh_") + info->test_suite_name() + "_" + info->name());
 }
 
 inline void write_text(const std::filesystem::path& path, const std::string& text) {

@@ -15,6 +15,7 @@
 #include "sim/json_reader.h"
 #include "sim/mesh/mesh_loader.h"
 #include "tests/reliability/memory_cap.h"
+#include "tests/temp_dir.h"
 
 namespace vslsph {
 namespace {
@@ -29,7 +30,7 @@ std::string slurp(const fs::path& p) {
 
 TEST(MeshCorpus, MalformedMeshesAreRefusedClearly) {
   ASSERT_EQ(test::cap_address_space(rlim_t(6) << 30), "");
-  const fs::path dir = fs::temp_directory_path() / ("vslsph_meshes_" + std::to_string(::getpid()));
+  const fs::path dir = vslsph::test::temp_path("meshes");
   fs::create_directories(dir);
   const TriMesh tank = load_mesh(std::string(VSLSPH_SOURCE_DIR) + "/assets/tank/tank.obj", "s.json", "m");
   std::vector<std::pair<std::string, std::string>> originals;  // (extension, bytes)

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "sim/io/particle_frame.h"
+#include "tests/temp_dir.h"
 
 namespace vslsph {
 namespace {
@@ -57,7 +58,7 @@ TEST(ParticleVdb, ImpossibleFormatVersionIsRefusedBeforeOpenVdbReadsIt) {
 TEST(ParticleVdb, WrittenFrameStillReadsBack) {
   ParticleFrame f;
   for (int i = 0; i < 10; ++i) f.position.push_back({0.01f * float(i), 0.5f, 0.25f});
-  const std::string path = testing::TempDir() + "/vslsph_vdb_check.vdb";
+  const std::string path = test::temp_path("vdb_check.vdb").string();
   write_particle_frame_vdb(path, f);
   EXPECT_EQ(read_particle_frame_vdb(path).size(), 10u);
 }

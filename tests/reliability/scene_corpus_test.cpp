@@ -25,6 +25,7 @@
 #include "render/render_settings.h"
 #include "surface/surface_params.h"
 #include "tests/reliability/memory_cap.h"
+#include "tests/temp_dir.h"
 
 namespace vslsph {
 namespace {
@@ -257,7 +258,7 @@ namespace {
 // A sample of the corpus through the binary: `vslsph check` exits 2 with
 // "error: FILE: FIELD: ..." on stderr, and never dies of a signal.
 TEST(SceneCorpus, CheckCliAnswersASampleWithExitCode2) {
-  const fs::path dir = fs::temp_directory_path() / ("vslsph_corpus_" + std::to_string(::getpid()));
+  const fs::path dir = vslsph::test::temp_path("corpus");
   fs::create_directories(dir);
   const fs::path base = fs::path(VSLSPH_SOURCE_DIR) / "scenes/tests/dam_break_2d_tiny.json";
   const std::vector<Mutation> all = mutations_of(slurp(base));

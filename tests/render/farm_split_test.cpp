@@ -14,6 +14,7 @@
 #include <sstream>
 #include <string>
 #include <vector>
+#include "tests/temp_dir.h"
 
 namespace {
 
@@ -69,7 +70,7 @@ TEST(FarmSplit, RangesCoverEveryFrameOnceBalanced) {
 }
 
 TEST(FarmSplit, ATaskRunsSurfaceAndRenderOnItsRangeWithItsOwnLogs) {
-  const fs::path dir = fs::temp_directory_path() / ("vslsph_farm_" + std::to_string(::getpid()));
+  const fs::path dir = vslsph::test::temp_path("farm");
   fs::remove_all(dir);
   fs::create_directories(dir);
   // A stand-in for vslsph: `check` reports 12 frames, other commands record their arguments.

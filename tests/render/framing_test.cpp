@@ -20,6 +20,7 @@
 #include "sim/json_reader.h"
 #include "sim/run.h"
 #include "sim/scene.h"
+#include "tests/temp_dir.h"
 
 namespace vslsph::render {
 namespace {
@@ -27,7 +28,7 @@ namespace {
 namespace fs = std::filesystem;
 
 fs::path fresh_dir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("vslsph_" + name + "_" + std::to_string(::getpid()));
+  const fs::path dir = vslsph::test::temp_path(name);
   fs::remove_all(dir);
   fs::create_directories(dir);
   return dir;

@@ -13,6 +13,7 @@
 #include "sim/probes/probes.h"
 #include "sim/run.h"
 #include "sim/simulation.h"
+#include "tests/temp_dir.h"
 
 namespace vslsph {
 namespace {
@@ -155,7 +156,7 @@ TEST(Probes, BadKeysAreRefused) {
 }
 
 TEST(ProbesCsv, RowsRoundTripAndHalfLinesAreDropped) {
-  const fs::path dir = fs::temp_directory_path() / ("vslsph_probes_csv_" + std::to_string(::getpid()));
+  const fs::path dir = vslsph::test::temp_path("probes_csv");
   fs::create_directories(dir);
   const std::string path = (dir / "probes.csv").string();
   const std::string header = probes_csv_header({"a_p", "a_inside"});
@@ -184,7 +185,7 @@ TEST(ProbesCsv, ResumedRunEqualsUninterruptedRun) {
       {"name": "mid", "position": [0.1, 0.15], "radius": 0.03}, {"name": "air", "position": [0.2, 0.45]}],
       "heights": [{"name": "gauge", "position": [0.3], "filter": 0.005}]})";
   const Scene scene = parse_scene(block_scene("[0, -9.81]", true, probes), "resume.json");
-  const fs::path base = fs::temp_directory_path() / ("vslsph_probes_resume_" + std::to_string(::getpid()));
+  const fs::path base = vslsph::test::temp_path("probes_resume");
   fs::remove_all(base);
   SimulateOptions a;
   a.out_dir = (base / "straight").string();

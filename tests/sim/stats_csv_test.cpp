@@ -9,13 +9,14 @@
 #include <fstream>
 
 #include "sim/io/stats_csv.h"
+#include "tests/temp_dir.h"
 
 namespace vslsph {
 namespace {
 namespace fs = std::filesystem;
 
 TEST(StatsCsv, RowsOfAFileWithOtherColumnsAreCarriedOver) {
-  const fs::path file = fs::temp_directory_path() / ("vslsph_stats_" + std::to_string(::getpid()) + ".csv");
+  const fs::path file = vslsph::test::temp_path("stats.csv");
   std::ofstream(file) << "frame,time,steps,old_column\n1,0.04,10,7\n2,0.08,20,8\nbroken\n3,0.12\n";
   const auto rows = read_stats_rows(file.string(), "frame,steps,potential_energy,time");
   ASSERT_EQ(rows.size(), 2u) << "the broken rows are dropped, the others kept";

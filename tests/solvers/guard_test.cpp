@@ -11,6 +11,7 @@
 #include "sim/json_reader.h"
 #include "sim/run.h"
 #include "sim/scene.h"
+#include "tests/temp_dir.h"
 
 namespace vslsph {
 namespace {
@@ -42,7 +43,7 @@ TEST(Guard, BoundsAreCheckedOnLoad) {
 // alone asks for rho / rho0 = (1 + rho g H 7 / (rho c^2))^(1/7) = 1.47, so the
 // guard at 1.2 must stop the run; frames at 100 fps come before that.
 TEST(Guard, StopsACompressedRunAndKeepsTheEarlierFrames) {
-  const fs::path dir = fs::temp_directory_path() / ("vslsph_guard_" + std::to_string(::getpid()));
+  const fs::path dir = vslsph::test::temp_path("guard");
   fs::remove_all(dir);
   const Scene scene = parse_scene(
       R"({"name": "guard", "dimension": 2, "particle_radius": 0.005, "domain": {"min": [0, 0], "max": [0.4, 0.4]},

@@ -32,6 +32,7 @@
 #include "sim/seeding.h"
 #include "sim/simulation.h"
 #include "tests/stability/known_failures.h"
+#include "tests/temp_dir.h"
 
 namespace vslsph {
 namespace stability {
@@ -227,7 +228,7 @@ void run(const char* name, const std::string& solver, const std::string& json, R
 
 // A closed box mesh [lo, hi] (m), outward normals, written as OBJ.
 inline std::string write_box_obj(const std::string& name, const Vec3& lo, const Vec3& hi) {
-  const std::filesystem::path path = std::filesystem::temp_directory_path() / (name + "_" + std::to_string(::getpid()) + ".obj");
+  const std::filesystem::path path = vslsph::test::temp_path(name + ".obj");
   std::ofstream out(path);
   for (int k = 0; k < 8; ++k) {
     const int x = (k == 1 || k == 2 || k == 5 || k == 6), y = (k == 2 || k == 3 || k == 6 || k == 7), z = k >= 4;

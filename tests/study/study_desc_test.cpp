@@ -9,6 +9,7 @@
 #include <fstream>
 
 #include "sim/json_reader.h"
+#include "tests/temp_dir.h"
 
 namespace vslsph::study {
 namespace {
@@ -17,7 +18,7 @@ namespace fs = std::filesystem;
 std::string write_study(const std::string& name, const std::string& text) {
   // One folder per process: CTest runs these tests side by side (and other checkouts' runs share
   // /tmp), and a shared base.json read while another test rewrote it parsed as empty.
-  const fs::path dir = fs::path(testing::TempDir()) / ("study_desc_test_" + std::to_string(::getpid()));
+  const fs::path dir = vslsph::test::temp_path("study_desc_test");
   fs::create_directories(dir);
   std::ofstream(dir / "base.json") << R"({"name": "base", "dimension": 2, "particle_radius": 0.02,
     "domain": {"min": [0, 0], "max": [1.6, 0.8]}, "fluid": [{"box": {"min": [0, 0], "max": [0.4, 0.4]}}],

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include "tests/temp_dir.h"
 
 namespace vslsph::study {
 namespace {
@@ -145,7 +146,7 @@ TEST(FrontData, ReadsTheMartinMoyceFileAndRejectsBadOnes) {
   ASSERT_EQ(d.size(), 20u);
   EXPECT_DOUBLE_EQ(d[0].T, 0.43);
   EXPECT_DOUBLE_EQ(d[0].Z, 1.11);
-  const std::string bad = testing::TempDir() + "front_bad.csv";
+  const std::string bad = vslsph::test::temp_path("front_bad.csv").string();
   std::ofstream(bad) << "# x\nA,B\n1,2\n";
   EXPECT_THROW(read_front_data(bad), std::runtime_error);
   std::remove(bad.c_str());

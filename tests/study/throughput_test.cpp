@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "sim/json_reader.h"
+#include "tests/temp_dir.h"
 
 namespace vslsph::study {
 namespace {
@@ -24,7 +25,7 @@ void write_dam_break(const fs::path& path, double radius_m, const char* method) 
 }
 
 fs::path tiny_scenes(const std::string& name) {
-  const fs::path dir = fs::path(testing::TempDir()) / name;
+  const fs::path dir = test::temp_path(name);
   fs::remove_all(dir);
   write_dam_break(dir / "dam_break_3d.json", 0.02, "vslsph");
   write_dam_break(dir / "bench" / "dam_break_3d_59k_r025.json", 0.02, "vslsph");
@@ -42,7 +43,7 @@ const ThroughputRun& run_named(const ThroughputSummary& s, const std::string& na
 TEST(ThroughputBench, SummaryKeysFollowFromTheRunsAndAreWritten) {
   ThroughputOptions o;
   o.scenes_dir = tiny_scenes("throughput_scenes").string();
-  o.out_dir = (fs::path(testing::TempDir()) / "throughput_out").string();
+  o.out_dir = (test::temp_path("throughput_out")).string();
   fs::remove_all(o.out_dir);
   o.window_s = 0.01;
   o.dfsph_window_s = 0.01;
@@ -94,7 +95,7 @@ TEST(ThroughputBench, MissingSceneFailsBeforeAnyRunAndWritesNothing) {
   const fs::path scenes = tiny_scenes("throughput_missing");
   fs::remove(scenes / "bench" / "dam_break_3d_1m.json");
   o.scenes_dir = scenes.string();
-  o.out_dir = (fs::path(testing::TempDir()) / "throughput_missing_out").string();
+  o.out_dir = (test::temp_path("throughput_missing_out")).string();
   fs::remove_all(o.out_dir);
   int runs_started = 0;
   try {

@@ -14,12 +14,13 @@
 #include "surface/surface_params.h"
 #include "surface/triangle_mesh.h"
 #include "surface_test_util.h"
+#include "tests/temp_dir.h"
 
 namespace vslsph {
 namespace {
 
 std::string temp_file(const std::string& name) {
-  const auto dir = std::filesystem::temp_directory_path() / ("vslsph_mesh_test_" + std::to_string(::getpid()));
+  const auto dir = vslsph::test::temp_path("mesh_test");
   std::filesystem::create_directories(dir);
   return (dir / name).string();
 }

@@ -10,6 +10,7 @@
 #include <unistd.h>
 
 #include "surface/spray_points.h"
+#include "tests/temp_dir.h"
 
 namespace vslsph {
 namespace {
@@ -24,7 +25,7 @@ SprayPoints three_points() {
 }
 
 fs::path temp_dir() {
-  const fs::path d = fs::temp_directory_path() / ("vslsph_spray_test_" + std::to_string(::getpid()));
+  const fs::path d = vslsph::test::temp_path("spray_test");
   fs::create_directories(d);
   return d;
 }

@@ -16,6 +16,7 @@
 #include "surface/surface_stage.h"
 #include "surface/triangle_mesh.h"
 #include "surface_test_util.h"
+#include "tests/temp_dir.h"
 
 namespace vslsph {
 namespace {
@@ -36,8 +37,8 @@ Scene tiny_scene(int dimension, const std::string& surface = "") {
 class SurfaceStage : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = (fs::temp_directory_path() / ("vslsph_stage_test_" + std::to_string(::getpid()) + "_" +
-                                         ::testing::UnitTest::GetInstance()->current_test_info()->name()))
+    dir_ = vslsph::test::temp_path(std::string("stage_test_") +
+                                   ::testing::UnitTest::GetInstance()->current_test_info()->name())
                .string();
     fs::remove_all(dir_);
     for (int frame = 1; frame <= 2; ++frame) {

@@ -11,6 +11,7 @@
 #include "surface/level_set.h"
 #include "surface/surface_params.h"
 #include "surface_test_util.h"
+#include "tests/temp_dir.h"
 
 namespace vslsph {
 namespace {
@@ -32,7 +33,7 @@ TEST(VdbStorage, EveryOptionReadsBackWithTheSameGridsAndValues) {
   p.filters = default_filters(r);
   const SurfaceVolume s = build_surface(f, p);
   const double band = 3.0 * p.voxel_size_m;
-  const auto dir = std::filesystem::temp_directory_path() / "vslsph_vdb_storage_test";
+  const auto dir = test::temp_path("vdb_storage_test");
   std::filesystem::create_directories(dir);
 
   std::map<std::string, std::uint64_t> bytes;

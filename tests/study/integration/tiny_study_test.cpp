@@ -12,6 +12,7 @@
 #include <map>
 #include <sstream>
 #include <thread>
+#include "tests/temp_dir.h"
 
 namespace {
 namespace fs = std::filesystem;
@@ -42,17 +43,18 @@ int run_cli(const std::string& args, const fs::path& log) {
 }
 
 TEST(TinyStudy, EveryColumnAndPlotAndAKilledStudyResumesWithoutRedoingFinishedRuns) {
-  const fs::path out = fs::path(testing::TempDir()) / "tiny_study";
+  const fs::path out = vslsph::test::temp_path("tiny_study");
   fs::remove_all(out);
   const std::string study = kSource + "/scenes/studies/tiny.json";
 
   // Start the study and kill it (SIGKILL) as soon as its first run is finished.
   const fs::path first_marker = out / "runs" / kRuns[0] / "study_done.json";
+  // (Named before the fork: the parent removes it at exit, the child never exits normally.)
+  const std::string killed_log = vslsph::test::temp_path("tiny_study_killed.log").string();
   const pid_t pid = fork();
   ASSERT_GE(pid, 0);
   if (pid == 0) {
-    const std::string log = (fs::path(testing::TempDir()) / "tiny_study_killed.log").string();
-    freopen(log.c_str(), "w", stderr);
+    freopen(killed_log.c_str(), "w", stderr);
     execl(kBinary.c_str(), kBinary.c_str(), "study", study.c_str(), "--out", out.c_str(), "--threads", "1",
           "--no-plots", "--no-figures", static_cast<char*>(nullptr));
     _exit(127);
@@ -67,7 +69,7 @@ TEST(TinyStudy, EveryColumnAndPlotAndAKilledStudyResumesWithoutRedoingFinishedRu
   ASSERT_FALSE(fs::exists(out / "runs" / kRuns[1] / "study_done.json")) << "killed too late to test resuming";
   const auto first_stats_time = fs::last_write_time(out / "runs" / kRuns[0] / "stats.csv");
 
-  const fs::path log = fs::path(testing::TempDir()) / "tiny_study.log";
+  const fs::path log = vslsph::test::temp_path("tiny_study.log");
   ASSERT_EQ(run_cli("study " + study + " --out " + out.string() + " --threads 1", log), 0) << slurp(log);
   const std::string text = slurp(log);
   EXPECT_NE(text.find("run 1/4 " + kRuns[0] + ": finished earlier, not run again"), std::string::npos) << text;
@@ -123,7 +125,7 @@ TEST(TinyStudy, EveryColumnAndPlotAndAKilledStudyResumesWithoutRedoingFinishedRu
 }
 
 TEST(TinyStudy, BadInputExitsWithCodeTwoNamingTheField) {
-  const fs::path dir = fs::path(testing::TempDir()) / "tiny_study_bad";
+  const fs::path dir = vslsph::test::temp_path("tiny_study_bad");
   fs::create_directories(dir);
   std::ofstream(dir / "bad.json") << R"({"scene": ")" + kSource + R"(/scenes/tests/dam_break_2d_tiny.json",
     "axes": {"resolution": [0.01]}})";
