@@ -115,18 +115,33 @@ void CellGrid<D>::dilate_along_axis(const float* in, float* out, std::size_t cel
   // compares whole contiguous runs, so the inner loops stream memory and
   // vectorise; a loop over cells with the window inside read the z axis at a
   // stride of a whole xy plane and took most of a build (issue 14).
+  // Work is split into (block, run of columns) pieces: the outermost axis is
+  // one block, and its columns must still spread over the threads.
+  constexpr std::size_t kColumns = 1024;
   const std::size_t block = stride * dim;
-  const std::ptrdiff_t blocks = std::ptrdiff_t(cells / block);
+  const std::size_t blocks = cells / block;
+  const std::size_t pieces_per_block = (stride + kColumns - 1) / kColumns;
+  const std::ptrdiff_t pieces = std::ptrdiff_t(blocks * pieces_per_block);
   const std::size_t r = std::min(reach, dim - 1);
 #pragma omp parallel for schedule(static)
-  for (std::ptrdiff_t b = 0; b < blocks; ++b) {
-    const float* const src = in + std::size_t(b) * block;
-    float* const dst = out + std::size_t(b) * block;
-    std::copy(src, src + block, dst);
+  for (std::ptrdiff_t piece = 0; piece < pieces; ++piece) {
+    const std::size_t b = std::size_t(piece) / pieces_per_block;
+    const std::size_t c0 = (std::size_t(piece) % pieces_per_block) * kColumns;
+    const std::size_t c1 = std::min(stride, c0 + kColumns);
+    const float* const src = in + b * block;
+    float* const dst = out + b * block;
+    for (std::size_t k = 0; k < dim; ++k) std::copy(src + k * stride + c0, src + k * stride + c1, dst + k * stride + c0);
     for (std::size_t q = 1; q <= r; ++q) {
-      const std::size_t shift = q * stride, span = block - shift;
-      for (std::size_t c = 0; c < span; ++c) dst[c] = std::max(dst[c], src[c + shift]);  // slice k from k + q
-      for (std::size_t c = 0; c < span; ++c) dst[c + shift] = std::max(dst[c + shift], src[c]);  // k + q from k
+      for (std::size_t k = 0; k + q < dim; ++k) {
+        const float* const near = src + k * stride;         // slice k
+        const float* const far = src + (k + q) * stride;    // slice k + q
+        float* const to_near = dst + k * stride;
+        float* const to_far = dst + (k + q) * stride;
+        for (std::size_t c = c0; c < c1; ++c) {
+          to_near[c] = std::max(to_near[c], far[c]);
+          to_far[c] = std::max(to_far[c], near[c]);
+        }
+      }
     }
   }
 }
@@ -161,7 +176,8 @@ namespace {
 template <std::size_t kOutputs, typename Append>
 void build_lists(std::size_t n, std::vector<ListBuffer>* buffers, NeighborLists* const (&outs)[kOutputs],
                  Append&& append) {
-  // Room past a slice's guess: a row scan asks for all of its candidates at once.
+  // Room past a slice's guess: a gather asks for all the candidates of a chunk
+  // of rows at once (CellGrid::gather keeps a chunk under about 2048).
   constexpr std::size_t kSliceMargin = 4096;
   const int max_threads = omp_get_max_threads();
   if (buffers->size() < kOutputs * std::size_t(max_threads)) buffers->resize(kOutputs * std::size_t(max_threads));

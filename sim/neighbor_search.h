@@ -237,12 +237,14 @@ inline void CellGrid<D>::gather(const Vec<D>& x, Real r, Real margin, Index skip
                                 ListBuffer* exact) const {
   Eigen::Matrix<long, D, 1> lo, hi;
   if (!query_box(x, r, margin, &lo, &hi)) return;
-  // The box's rows are collected first (up to kRows at a time), room is made
+  // The box's rows are collected first (up to kRows at a time, or kPoints
+  // points), room is made
   // for all their points at once, and the rows are then scanned with the
   // output counts in registers. Reserving per row made each row wait for the
   // last one's count to come back through memory: the scan ran as one chain
   // of dependent rows (issue 14).
   constexpr int kRows = 64;
+  constexpr std::size_t kPoints = 2048;  // keeps a chunk's room within build_lists' slice margin
   Index row_begin[kRows], row_end[kRows];
   int rows = 0;
   std::size_t points = 0;
@@ -260,7 +262,7 @@ inline void CellGrid<D>::gather(const Vec<D>& x, Real r, Real margin, Index skip
     row_end[rows] = ke;
     points += ke - kb;
     rows += int(ke != kb);
-    if (rows == kRows) scan_rows();
+    if (rows == kRows || points >= kPoints) scan_rows();
   };
   if constexpr (D == 2) {
     for (long cy = lo[1]; cy <= hi[1]; ++cy) add_row(cy * dims_[0]);

@@ -26,14 +26,18 @@ inline void remove_temp_paths() {
 }
 }  // namespace detail
 
-/// temp_directory_path() / "vslsph_<name>_<pid>": a file or folder name of this
-/// process's own, removed (with what is inside) when the process exits.
+/// temp_directory_path() / "vslsph_<stem>_<pid><extension>" for name
+/// "<stem><extension>" (the extension kept last: readers pick a format by it):
+/// a file or folder name of this process's own, removed (with what is inside)
+/// when the process exits.
 inline std::filesystem::path temp_path(const std::string& name) {
   // The list is made before the handler is registered, so it outlives it.
   static const bool registered = (detail::temp_paths(), std::atexit(detail::remove_temp_paths) == 0);
   (void)registered;
-  const std::filesystem::path p =
-      std::filesystem::temp_directory_path() / ("vslsph_" + name + "_" + std::to_string(::getpid()));
+  const std::filesystem::path n(name);
+  const std::filesystem::path p = std::filesystem::temp_directory_path() /
+                                  ("vslsph_" + n.stem().string() + "_" + std::to_string(::getpid()) +
+                                   n.extension().string());
   auto& paths = detail::temp_paths();
   if (std::find(paths.begin(), paths.end(), p) == paths.end()) paths.push_back(p);
   return p;

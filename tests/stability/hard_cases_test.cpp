@@ -80,7 +80,7 @@ TEST(Stability, Jet3d) {
 
 // Thin features: a 10 m/s jet against a plate one particle spacing (2 cm) thick.
 TEST(Stability, JetAgainstOneSpacingPlate) {
-  const std::string plate = write_box_obj("vslsph_plate", Vec3(0.25, 0.02, 0.05), Vec3(0.27, 0.22, 0.25));
+  const std::string plate = write_box_obj("plate", Vec3(0.25, 0.02, 0.05), Vec3(0.27, 0.22, 0.25));
   const std::string obstacle = R"(, "obstacles": [{"mesh": ")" + plate + R"("}])";
   for (const char* solver : kSolvers)
     run<3>("plate-jet", solver,
