@@ -176,8 +176,7 @@ namespace {
 template <std::size_t kOutputs, typename Append>
 void build_lists(std::size_t n, std::vector<ListBuffer>* buffers, NeighborLists* const (&outs)[kOutputs],
                  Append&& append) {
-  // Room past a slice's guess: a gather asks for all the candidates of a chunk
-  // of rows at once (CellGrid::gather keeps a chunk under about 2048).
+  // Room past a slice's guess: a row scan asks for all of its candidates at once.
   constexpr std::size_t kSliceMargin = 4096;
   const int max_threads = omp_get_max_threads();
   if (buffers->size() < kOutputs * std::size_t(max_threads)) buffers->resize(kOutputs * std::size_t(max_threads));

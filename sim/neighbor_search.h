@@ -46,8 +46,11 @@ struct NeighborLists {
 /// buffer's own vector (spilled), freed after the build. room(extra) makes
 /// space for `extra` more entries without writing them, so a scan can store
 /// every candidate and advance `size` only past the accepted ones (no branch
-/// per candidate, no per-entry capacity check).
-struct ListBuffer {
+/// per candidate, no per-entry capacity check). One cache line each: the
+/// threads' buffers sit side by side and `size` changes once per row scanned,
+/// so two sharing a line made the cores fight over it (issue 14: 2-thread
+/// searches ran 1.3x slower in most runs).
+struct alignas(64) ListBuffer {
   Index* base = nullptr;        ///< the region: a slice of the lists, or own.data() once spilled
   std::size_t capacity = 0;     ///< entries the region holds
   std::size_t size = 0;
@@ -237,64 +240,26 @@ inline void CellGrid<D>::gather(const Vec<D>& x, Real r, Real margin, Index skip
                                 ListBuffer* exact) const {
   Eigen::Matrix<long, D, 1> lo, hi;
   if (!query_box(x, r, margin, &lo, &hi)) return;
-  // The box's rows are collected first (up to kRows at a time, or kPoints
-  // points), room is made
-  // for all their points at once, and the rows are then scanned with the
-  // output counts in registers. Reserving per row made each row wait for the
-  // last one's count to come back through memory: the scan ran as one chain
-  // of dependent rows (issue 14).
-  constexpr int kRows = 64;
-  constexpr std::size_t kPoints = 2048;  // keeps a chunk's room within build_lists' slice margin
-  Index row_begin[kRows], row_end[kRows];
-  int rows = 0;
-  std::size_t points = 0;
-  const Index* const cell_start = cell_start_.data();
-  const auto scan_rows = [&] {
-    if (rows == 0) return;
-    scan_collected_rows(x, r, margin, skip, row_begin, row_end, rows, points, out, exact);
-    rows = 0;
-    points = 0;
-  };
-  const auto add_row = [&](long row_base) {
-    const Index kb = cell_start[row_base + lo[0]];
-    const Index ke = cell_start[row_base + hi[0] + 1];
-    row_begin[rows] = kb;
-    row_end[rows] = ke;
-    points += ke - kb;
-    rows += int(ke != kb);
-    if (rows == kRows || points >= kPoints) scan_rows();
-  };
-  if constexpr (D == 2) {
-    for (long cy = lo[1]; cy <= hi[1]; ++cy) add_row(cy * dims_[0]);
-  } else {
-    for (long cz = lo[2]; cz <= hi[2]; ++cz)
-      for (long cy = lo[1]; cy <= hi[1]; ++cy) add_row((cz * dims_[1] + cy) * dims_[0]);
-  }
-  scan_rows();
-}
-
-template <int D>
-inline void CellGrid<D>::scan_collected_rows(const Vec<D>& x, Real r, Real margin, Index skip,
-                                             const Index* row_begin, const Index* row_end, int rows,
-                                             std::size_t points, ListBuffer* out, ListBuffer* exact) const {
   const Real* const hs = hs_.data();
   const Index* const sorted = sorted_.data();
-  std::size_t m = 0, me = 0;
 #ifdef VSLSPH_GATHER_AVX512
   // Eight candidates at a time: the same tests as the scalar loop below, the
   // accepted indices packed in a register and stored whole (room for 8 more),
   // d2 summed in the order of Vec<D>::squaredNorm (x^2 + y^2, then + z^2).
   if constexpr (std::is_same_v<Real, double>) {
-    Index* const o = out->room(points + 8);
-    Index* const e = exact ? exact->room(points + 8) : nullptr;
     __m512d q[D];
     for (int d = 0; d < D; ++d) q[d] = _mm512_set1_pd(x[d]);
     const __m512d rv = _mm512_set1_pd(r), mv = _mm512_set1_pd(margin);
     const __m256i skipv = _mm256_set1_epi32(int(skip));
     const Real* ps[D];  // local copies: the stores below could alias the vectors' own pointers
     for (int d = 0; d < D; ++d) ps[d] = ps_[d].data();
-    for (int row = 0; row < rows; ++row) {
-      const Index kb = row_begin[row], ke = row_end[row];
+    const Index* const cell_start = cell_start_.data();
+    auto scan_row_simd = [&](long row_base) {
+      const Index kb = cell_start[row_base + lo[0]];
+      const Index ke = cell_start[row_base + hi[0] + 1];
+      Index* o = out->room(ke - kb + 8);
+      Index* e = exact ? exact->room(ke - kb + 8) : nullptr;
+      std::size_t m = 0, me = 0;
       for (Index k = kb; k < ke; k += 8) {
         const __mmask8 valid = ke - k >= 8 ? __mmask8(0xFF) : __mmask8((1u << (ke - k)) - 1);
         __m512d d2 = _mm512_setzero_pd();
@@ -316,16 +281,25 @@ inline void CellGrid<D>::scan_collected_rows(const Vec<D>& x, Real r, Real margi
           me += std::size_t(__builtin_popcount(in_e));
         }
       }
+      out->size += m;
+      if (exact) exact->size += me;
+    };
+    if constexpr (D == 2) {
+      for (long cy = lo[1]; cy <= hi[1]; ++cy) scan_row_simd(cy * dims_[0]);
+    } else {
+      for (long cz = lo[2]; cz <= hi[2]; ++cz)
+        for (long cy = lo[1]; cy <= hi[1]; ++cy) scan_row_simd((cz * dims_[1] + cy) * dims_[0]);
     }
-    out->size += m;
-    if (exact) exact->size += me;
     return;
   }
 #endif
-  Index* const o = out->room(points);
-  Index* const e = exact ? exact->room(points) : nullptr;
-  for (int row = 0; row < rows; ++row) {
-    for (Index k = row_begin[row]; k < row_end[row]; ++k) {
+  auto scan_row = [&](long row_base) {
+    const Index kb = cell_start_[row_base + lo[0]];
+    const Index ke = cell_start_[row_base + hi[0] + 1];
+    Index* const o = out->room(ke - kb);
+    Index* const e = exact ? exact->room(ke - kb) : nullptr;
+    std::size_t m = 0, me = 0;
+    for (Index k = kb; k < ke; ++k) {
       Vec<D> dx;
       for (int d = 0; d < D; ++d) dx[d] = x[d] - ps_[d][k];
       const Real d2 = dx.squaredNorm();
@@ -340,9 +314,15 @@ inline void CellGrid<D>::scan_collected_rows(const Vec<D>& x, Real r, Real margi
         me += std::size_t(other & (d2 < near * near));
       }
     }
+    out->size += m;
+    if (exact) exact->size += me;
+  };
+  if constexpr (D == 2) {
+    for (long cy = lo[1]; cy <= hi[1]; ++cy) scan_row(cy * dims_[0]);
+  } else {
+    for (long cz = lo[2]; cz <= hi[2]; ++cz)
+      for (long cy = lo[1]; cy <= hi[1]; ++cy) scan_row((cz * dims_[1] + cy) * dims_[0]);
   }
-  out->size += m;
-  if (exact) exact->size += me;
 }
 
 }  // namespace vslsph

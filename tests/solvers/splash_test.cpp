@@ -80,9 +80,10 @@ SplashResult run_dam_break(const std::string& method, const std::string& solver_
 }
 
 // Bound: at most 22 of the 400 particles loose at 0.8 s with a tension limit of
-// 1 kPa (2D: N/m; a quarter of rho0 g H here). Measured 17 (WCSPH) and 9 (VSLSPH);
-// without it the same runs leave 30 and 27 loose, which the test also checks, so
-// that the bound can fail.
+// 1 kPa (2D: N/m; a quarter of rho0 g H here). Measured 17 (WCSPH) and 9 (VSLSPH)
+// when the bound was set, 22 and 11 on 2026-12-24 (the count of a chaotic
+// splash moves with the last bits of the sums: WCSPH now sits on the bound). Without the limit the same runs leave 31 and 35 loose,
+// which the test also checks, so that the bound can fail.
 constexpr int kLooseBound = 22;
 constexpr int kStretchedLooseBound = 29;
 
@@ -97,8 +98,8 @@ TEST_P(Splash2D, TensionLimitKeepsTheRunUpJetTogether) {
   EXPECT_NEAR(with.front_m, without.front_m, 0.02);
   EXPECT_NEAR(with.energy_j, without.energy_j, 0.05 * without.energy_j);
   // "tension_form": "stretched" keeps only the tension of a stretched spacing, and part of the
-  // effect: measured 26 (WCSPH) and 24 (VSLSPH) loose, against 33 and 36 clamped and 16 and 11
-  // with the uniform limit (docs/solvers.md, "tension_form").
+  // effect: measured 26 (WCSPH) and 24 (VSLSPH) loose, against 31 and 35 clamped and 22 and 11
+  // with the uniform limit (docs/solvers.md, "tension_form"; 33, 36, 16 and 11 when it was written).
   const SplashResult stretched = run_dam_break(GetParam(), R"(, "tension_limit": 1000, "tension_form": "stretched")");
   EXPECT_LE(stretched.loose, kStretchedLooseBound);
   EXPECT_GT(without.loose, kStretchedLooseBound);
