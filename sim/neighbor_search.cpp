@@ -130,7 +130,8 @@ void CellGrid<D>::dilate_along_axis(const float* in, float* out, std::size_t cel
     const std::size_t c1 = std::min(stride, c0 + kColumns);
     const float* const src = in + b * block;
     float* const dst = out + b * block;
-    for (std::size_t k = 0; k < dim; ++k) std::copy(src + k * stride + c0, src + k * stride + c1, dst + k * stride + c0);
+    for (std::size_t k = 0; k < dim; ++k)
+      std::copy(src + k * stride + c0, src + k * stride + c1, dst + k * stride + c0);
     for (std::size_t q = 1; q <= r; ++q) {
       for (std::size_t k = 0; k + q < dim; ++k) {
         const float* const near = src + k * stride;         // slice k

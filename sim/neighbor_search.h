@@ -48,8 +48,8 @@ struct NeighborLists {
 /// every candidate and advance `size` only past the accepted ones (no branch
 /// per candidate, no per-entry capacity check). One cache line each: the
 /// threads' buffers sit side by side and `size` changes once per row scanned,
-/// so two sharing a line made the cores fight over it (issue 14: 2-thread
-/// searches ran 1.3x slower in most runs).
+/// so two sharing a line made the cores fight over it (issue 14: on 2 threads
+/// the impact frame's search took twice as long in most runs).
 struct alignas(64) ListBuffer {
   Index* base = nullptr;        ///< the region: a slice of the lists, or own.data() once spilled
   std::size_t capacity = 0;     ///< entries the region holds
@@ -107,12 +107,6 @@ class CellGrid {
   void gather(const Vec<D>& x, Real r, Real margin, Index skip, ListBuffer* out, ListBuffer* exact) const;
 
  private:
-  /// gather's tests over the points [row_begin[k], row_end[k]) of `rows` rows,
-  /// `points` in all.
-  void scan_collected_rows(const Vec<D>& x, Real r, Real margin, Index skip, const Index* row_begin,
-                           const Index* row_end, int rows, std::size_t points, ListBuffer* out,
-                           ListBuffer* exact) const;
-
   /// out[c] = the largest in[c'] over the cells c' within `reach` cells of c
   /// along one axis (of `dim` cells, `stride` apart in the table); in != out.
   static void dilate_along_axis(const float* in, float* out, std::size_t cells, std::size_t stride,
