@@ -36,6 +36,7 @@
 #include <vector>
 
 #include "sim/io/particle_frame.h"
+#include "sim/mesh/mesh_desc.h"
 #include "surface/spray_points.h"
 #include "surface/triangle_mesh.h"
 
@@ -160,8 +161,54 @@ class SurfaceVolume {
   std::unique_ptr<Impl> impl_;
 };
 
-/// Rasterises and filters one frame. Throws std::invalid_argument on bad
+/// The scene's solids as one signed distance, positive where fluid may be:
+/// the walled domain box (fluid inside) and the obstacle meshes (fluid outside
+/// an "obstacle", inside a "container"), the mesh ones as OpenVDB narrow-band
+/// distance grids (tools::meshToLevelSet) `reach_m` deep on either side of
+/// each surface. Built once for a sequence: the solids do not move.
+class SolidField {
+ public:
+  struct Impl;
+  /// domain_min / domain_max: the walled domain box, m (empty: no walls).
+  SolidField(const std::vector<double>& domain_min, const std::vector<double>& domain_max,
+             const std::vector<ObstacleDesc>& obstacles, double voxel_size_m, double reach_m);
+  ~SolidField();
+  SolidField(SolidField&&) noexcept;
+  SolidField& operator=(SolidField&&) noexcept;
+
+  /// Signed distance to the nearest solid surface at a world point, m
+  /// (positive in the fluid's region; +/- reach far from the meshes), and that
+  /// surface's unit normal pointing into the fluid's region (zero where the
+  /// distance is unknown, beyond the reach of a mesh).
+  double distance(const std::array<double, 3>& p_m, std::array<double, 3>* normal) const;
+
+  const Impl& impl() const { return *impl_; }
+
+ private:
+  std::unique_ptr<Impl> impl_;
+};
+
+/// How the liquid meets the solids (LevelSetParams::solids, scene key
+/// surface.into_solids). A liquid resting on a wall ends, in its level set,
+/// within a fraction of a voxel of the wall's face: two surfaces that a ray
+/// cannot tell apart, and the renderer's secondary rays that start between
+/// them escape into the wall (black specks in the water, issue 9). So the
+/// liquid is carried INTO the solid instead: within `offset_m` of a solid the
+/// level set is replaced by its value at `offset_m` out along the solid's
+/// normal (the liquid meets the wall at a right angle), down to `depth_m`
+/// inside the solid, where a cap closes it. What a renderer sees is the solid's
+/// face with the liquid on it, as Houdini's fluid surfacing does with its
+/// collision volume.
+struct SolidContact {
+  const SolidField* solids = nullptr;  ///< null: the level set is left as rasterised
+  double offset_m = 0;                 ///< > 0: sampling distance out of the solid, m
+  double depth_m = 0;                  ///< > 0: how far the liquid reaches into the solid, m
+};
+
+/// Rasterises and filters one frame, then carries the liquid into the solids
+/// when `contact.solids` is given. Throws std::invalid_argument on bad
 /// parameters, std::runtime_error on frames without pscale.
-SurfaceVolume build_surface(const ParticleFrame& frame, const LevelSetParams& params);
+SurfaceVolume build_surface(const ParticleFrame& frame, const LevelSetParams& params,
+                            const SolidContact& contact = {});
 
 }  // namespace vslsph

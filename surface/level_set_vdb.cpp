@@ -9,6 +9,7 @@
 #include <openvdb/tools/ChangeBackground.h>
 #include <openvdb/tools/LevelSetFilter.h>
 #include <openvdb/tools/LevelSetMeasure.h>
+#include <openvdb/tools/MeshToVolume.h>
 #include <openvdb/tools/ParticlesToLevelSet.h>
 #include <openvdb/tools/Prune.h>
 #include <openvdb/tools/VolumeToMesh.h>
@@ -305,6 +306,174 @@ FloatGrid::Ptr density_level_set(const ParticleFrame& frame, const LevelSetParam
 
 }  // namespace
 
+struct SolidField::Impl {
+  struct MeshSolid {
+    FloatGrid::Ptr sdf;      // tools::meshToLevelSet: negative inside the mesh
+    bool container = false;  // the fluid is inside (else outside)
+  };
+  bool walls = false;
+  openvdb::Vec3d lo, hi;  // the walled domain, m
+  std::vector<MeshSolid> meshes;
+  double reach_m = 0;
+};
+
+namespace {
+
+using FloatLeaf = FloatGrid::TreeType::LeafNodeType;
+
+// SolidField::distance with one accessor per mesh grid (accessors are not
+// thread-safe: one probe per task).
+class SolidProbe {
+ public:
+  explicit SolidProbe(const SolidField::Impl& s) : s_(s) {
+    for (const auto& m : s.meshes) acc_.push_back(m.sdf->getConstAccessor());
+  }
+
+  // The signed distance (positive in the fluid's region) and, when it is below
+  // `need_normal_below`, the normal into the fluid (zero if unknown).
+  double distance(const openvdb::Vec3d& x, openvdb::Vec3d* n, double need_normal_below) {
+    double best = std::numeric_limits<double>::infinity();
+    int which = -2;  // -1: the domain box; k >= 0: mesh k
+    openvdb::Vec3d box_normal(0);
+    if (s_.walls) best = box_distance(x, &box_normal), which = -1;
+    for (std::size_t k = 0; k < acc_.size(); ++k) {
+      const double d = mesh_distance(k, x);
+      if (d < best) best = d, which = int(k);
+    }
+    *n = openvdb::Vec3d(0);
+    if (!(best < need_normal_below)) return best;
+    if (which == -1) {
+      *n = box_normal;
+    } else if (which >= 0) {
+      if (std::abs(best) >= s_.reach_m * (1 - 1e-3)) return best;  // beyond the band: no normal
+      const double h = s_.meshes[std::size_t(which)].sdf->voxelSize()[0];
+      openvdb::Vec3d g;
+      for (int a = 0; a < 3; ++a) {
+        openvdb::Vec3d e(0);
+        e[a] = h;
+        g[a] = mesh_distance(std::size_t(which), x + e) - mesh_distance(std::size_t(which), x - e);
+      }
+      if (g.length() > 0) *n = g / g.length();
+    }
+    return best;
+  }
+
+ private:
+  // The walled domain: the distance to the nearest face inside (the normal
+  // into the box from that face), minus the distance to the box outside.
+  double box_distance(const openvdb::Vec3d& x, openvdb::Vec3d* n) const {
+    const openvdb::Vec3d below = s_.lo - x, above = x - s_.hi;  // > 0 on the outer side of a face
+    openvdb::Vec3d back(0);                                        // from x back to the box
+    for (int a = 0; a < 3; ++a) back[a] = below[a] > 0 ? below[a] : above[a] > 0 ? -above[a] : 0;
+    if (back.length() > 0) {
+      *n = back / back.length();
+      return -back.length();
+    }
+    double gap = std::numeric_limits<double>::infinity();
+    for (int a = 0; a < 3; ++a) {
+      if (-below[a] < gap) gap = -below[a], *n = openvdb::Vec3d(0), (*n)[a] = 1;
+      if (-above[a] < gap) gap = -above[a], *n = openvdb::Vec3d(0), (*n)[a] = -1;
+    }
+    return gap;
+  }
+
+  double mesh_distance(std::size_t k, const openvdb::Vec3d& x) {
+    const FloatGrid& g = *s_.meshes[k].sdf;
+    const double d = openvdb::tools::BoxSampler::sample(acc_[k], g.transform().worldToIndex(x));
+    return s_.meshes[k].container ? -d : d;
+  }
+
+  const SolidField::Impl& s_;
+  std::vector<FloatGrid::ConstAccessor> acc_;
+};
+
+// Carries the liquid into the solids (SolidContact in surface/level_set.h):
+// within offset of a solid, phi(x) = max(phi(x + (offset - d) n), -(d + depth)),
+// d the solid distance at x and n its normal. Only the leaves of the liquid's
+// band near a solid are visited: a leaf of a mesh's distance grid at the same
+// origin (the grids share the transform), or near a wall of the domain box.
+void carry_into_solids(FloatGrid& grid, const SolidContact& c) {
+  const SolidField::Impl& s = c.solids->impl();
+  const FloatGrid::ConstPtr source = grid.deepCopy();
+  const openvdb::math::Transform& xform = grid.transform();
+  const double dx = grid.voxelSize()[0];
+  const float bg = grid.background();
+  const double leaf_reach = c.offset_m + std::sqrt(3.0) * FloatLeaf::DIM * dx;
+  openvdb::tree::LeafManager<FloatGrid::TreeType> leaves(grid.tree());
+  leaves.foreach([&](FloatLeaf& leaf, std::size_t) {
+    bool near = false;
+    const openvdb::Vec3d centre = xform.indexToWorld(leaf.origin().asVec3d() + 0.5 * (FloatLeaf::DIM - 1));
+    if (s.walls) {
+      const openvdb::Vec3d a = centre - s.lo, b = s.hi - centre;
+      near = std::min({a[0], a[1], a[2], b[0], b[1], b[2]}) < leaf_reach;
+    }
+    for (std::size_t k = 0; !near && k < s.meshes.size(); ++k) {
+      const auto& tree = s.meshes[k].sdf->tree();
+      // No leaf of the mesh's band here: every voxel is beyond its reach, outside (far) or deep inside.
+      near = tree.probeConstLeaf(leaf.origin()) != nullptr ||
+             (tree.getValue(leaf.origin()) < 0) != s.meshes[k].container;
+    }
+    if (!near) return;
+    SolidProbe probe(s);
+    auto src = source->getConstAccessor();
+    for (auto it = leaf.beginValueAll(); it; ++it) {
+      const openvdb::Vec3d x = xform.indexToWorld(it.getCoord());
+      openvdb::Vec3d n;
+      const double d = probe.distance(x, &n, c.offset_m);
+      if (!(d < c.offset_m)) continue;
+      double v = bg;
+      if (n.length() > 0) {
+        const openvdb::Vec3d y = x + (c.offset_m - d) * n;
+        v = std::max(double(openvdb::tools::BoxSampler::sample(src, xform.worldToIndex(y))), -(d + c.depth_m));
+      }
+      const float f = float(std::clamp(v, -double(bg), double(bg)));
+      it.setValue(f);
+      it.setValueOn(std::abs(f) < bg);
+    }
+  });
+}
+
+}  // namespace
+
+SolidField::SolidField(const std::vector<double>& domain_min, const std::vector<double>& domain_max,
+                       const std::vector<ObstacleDesc>& obstacles, double voxel_size_m, double reach_m)
+    : impl_(std::make_unique<Impl>()) {
+  init_openvdb();
+  if (!(voxel_size_m > 0) || !(reach_m > 0))
+    throw std::invalid_argument("SolidField: voxel size and reach must be positive lengths in metres");
+  impl_->reach_m = reach_m;
+  if (domain_min.size() == 3 && domain_max.size() == 3) {
+    impl_->walls = true;
+    impl_->lo = openvdb::Vec3d(domain_min[0], domain_min[1], domain_min[2]);
+    impl_->hi = openvdb::Vec3d(domain_max[0], domain_max[1], domain_max[2]);
+  }
+  const auto xform = openvdb::math::Transform::createLinearTransform(voxel_size_m);
+  for (const ObstacleDesc& o : obstacles) {
+    if (!o.mesh.mesh) continue;
+    std::vector<Vec3s> points;
+    std::vector<openvdb::Vec3I> triangles;
+    points.reserve(o.mesh.mesh->vertices.size());
+    for (const auto& v : o.mesh.mesh->vertices) points.emplace_back(float(v.x()), float(v.y()), float(v.z()));
+    triangles.reserve(o.mesh.mesh->triangles.size());
+    for (const auto& t : o.mesh.mesh->triangles) triangles.emplace_back(t[0], t[1], t[2]);
+    Impl::MeshSolid m;
+    m.sdf = openvdb::tools::meshToLevelSet<FloatGrid>(*xform, points, triangles, float(reach_m / voxel_size_m));
+    m.container = o.mode == ObstacleMode::kContainer;
+    impl_->meshes.push_back(std::move(m));
+  }
+}
+SolidField::~SolidField() = default;
+SolidField::SolidField(SolidField&&) noexcept = default;
+SolidField& SolidField::operator=(SolidField&&) noexcept = default;
+
+double SolidField::distance(const std::array<double, 3>& p, std::array<double, 3>* normal) const {
+  SolidProbe probe(*impl_);
+  openvdb::Vec3d n;
+  const double d = probe.distance(openvdb::Vec3d(p[0], p[1], p[2]), &n, std::numeric_limits<double>::infinity());
+  if (normal) *normal = {n[0], n[1], n[2]};
+  return d;
+}
+
 struct SurfaceVolume::Impl {
   FloatGrid::Ptr surface;
   Vec3SGrid::Ptr vel;  // null without velocity
@@ -423,7 +592,7 @@ void SurfaceVolume::write_vdb(const std::string& path, int frame, double time_s,
   }
 }
 
-SurfaceVolume build_surface(const ParticleFrame& frame, const LevelSetParams& params) {
+SurfaceVolume build_surface(const ParticleFrame& frame, const LevelSetParams& params, const SolidContact& contact) {
   init_openvdb();
   if (!(params.voxel_size_m > 0) || !std::isfinite(params.voxel_size_m))
     throw std::invalid_argument("voxel size must be a positive length in metres");
@@ -431,6 +600,8 @@ SurfaceVolume build_surface(const ParticleFrame& frame, const LevelSetParams& pa
   if (!(params.half_width_voxels >= 1)) throw std::invalid_argument("half_width_voxels must be >= 1");
   if (frame.size() > 0 && frame.pscale.size() != frame.size())
     throw std::runtime_error("the particle frame has no pscale attribute (one radius per particle)");
+  if (contact.solids && !(contact.offset_m > 0 && contact.depth_m > 0))
+    throw std::invalid_argument("the solid contact's offset and depth must be positive lengths in metres");
   const bool density = params.method == LevelSetParams::Method::kDensity;
   if (density && !(params.iso_fraction > 0 && params.iso_fraction < 1))
     throw std::invalid_argument("iso_fraction must be in (0, 1)");
@@ -507,6 +678,7 @@ SurfaceVolume build_surface(const ParticleFrame& frame, const LevelSetParams& pa
       impl->surface, std::vector<FilterStep>(params.filters.begin() + long(first_filter), params.filters.end()));
   impl->surface->setName("surface");
   impl->surface->setGridClass(openvdb::GRID_LEVEL_SET);
+  if (contact.solids && frame.size() > 0) carry_into_solids(*impl->surface, contact);
   openvdb::tools::pruneLevelSet(impl->surface->tree());
   if (impl->vel) {
     // Drop velocities outside the final surface's band (the raster's dilated

@@ -20,6 +20,11 @@ struct SurfaceParams {
   bool mesh = false;            ///< also write mesh/mesh_NNNN.ply
   double mesh_adaptivity = 0;   ///< volumeToMesh adaptivity in [0, 1]
   VdbWriteOptions vdb;          ///< half_float, compression of surface_NNNN.vdb
+  /// How far the liquid is carried into the walls and obstacles, m (scene
+  /// key into_solids, in particle radii; 0: not at all). The surface stage
+  /// makes it at least two voxels and samples the liquid 1.5 voxels out of
+  /// the solid (surface/level_set.h, SolidContact).
+  double into_solids_m = 0;
 };
 
 /// Default sphere radius / pscale and filter list (see docs/scene-format.md).

@@ -4,6 +4,7 @@
 
 #include <chrono>
 #include <filesystem>
+#include <memory>
 
 #include "sim/io/particle_frame.h"
 #include "sim/json_reader.h"
@@ -12,6 +13,20 @@
 
 namespace vslsph {
 namespace fs = std::filesystem;
+
+SceneSolids scene_solids(const Scene& scene, const SurfaceParams& params) {
+  SceneSolids s;
+  if (!(params.into_solids_m > 0) || (!scene.domain_walls && scene.obstacles.empty())) return s;
+  const double dx = params.level_set.voxel_size_m;
+  s.contact.offset_m = 1.5 * dx;  // past the liquid's face that lies on the solid's
+  s.contact.depth_m = std::max(params.into_solids_m, 2 * dx);
+  const std::vector<double> none;
+  s.field = std::make_unique<SolidField>(scene.domain_walls ? scene.domain.min : none,
+                                         scene.domain_walls ? scene.domain.max : none, scene.obstacles, dx,
+                                         s.contact.offset_m + s.contact.depth_m + 2 * dx);
+  s.contact.solids = s.field.get();
+  return s;
+}
 
 SurfaceSummary run_surface_stage(const Scene& scene, const SurfaceOptions& opt, Progress* progress) {
   const auto start = std::chrono::steady_clock::now();
@@ -36,6 +51,7 @@ SurfaceSummary run_surface_stage(const Scene& scene, const SurfaceOptions& opt, 
   SurfaceSummary summary;
   summary.voxel_size_m = params.level_set.voxel_size_m;
   const double rmin_m = params.level_set.min_radius_voxels * params.level_set.voxel_size_m;
+  const SceneSolids solids = scene_solids(scene, params);  // once for the sequence: they do not move
   int done = 0;
   for (int frame = opt.first_frame; frame <= last; ++frame, ++done) {
     if (progress && progress->cancelled()) break;
@@ -59,7 +75,7 @@ SurfaceSummary run_surface_stage(const Scene& scene, const SurfaceOptions& opt, 
     if (particles.dimension != 3)
       throw std::runtime_error(in + ": a " + std::to_string(particles.dimension) +
                                "D particle frame; the surface stage needs 3D frames");
-    const SurfaceVolume surface = build_surface(particles, params.level_set);
+    const SurfaceVolume surface = build_surface(particles, params.level_set, solids.contact);
     // The VDB last: it marks the frame complete for the next run and for render.
     if (spray) {
       write_spray_ply(spray_ply, surface.spray());

@@ -9,6 +9,7 @@
 // Frames whose outputs exist are skipped unless `force`; every file is written
 // atomically. 3D scenes only: 2D scenes are previewed, not surfaced.
 
+#include <memory>
 #include <string>
 
 #include "sim/progress.h"
@@ -36,6 +37,17 @@ struct SurfaceSummary {
   double voxel_size_m = 0;
   double wall_s = 0;
 };
+
+/// The solids the stage carries the liquid into (surface/level_set.h,
+/// SolidContact): the walled domain and the obstacle meshes, at the voxel
+/// size of `params`; sampled 1.5 voxels out of a solid, at least 2 voxels
+/// deep. No field (and a contact without solids) when into_solids is 0 or
+/// the scene has no walls and no obstacles.
+struct SceneSolids {
+  std::unique_ptr<SolidField> field;
+  SolidContact contact;
+};
+SceneSolids scene_solids(const Scene& scene, const SurfaceParams& params);
 
 /// Runs the surface stage. Throws InputError (2D scene, bad option or surface
 /// section) or std::runtime_error (missing or unreadable frames, I/O).

@@ -32,6 +32,7 @@ TEST(SurfaceParams, DefaultsFollowTheParticleRadius) {
     EXPECT_TRUE(d.level_set.filters.empty());
     EXPECT_DOUBLE_EQ(d.level_set.droplet_radius_m, 0.02);  // r
     EXPECT_DOUBLE_EQ(d.level_set.voxel_size_m, 0.01);      // r / 2
+    EXPECT_DOUBLE_EQ(d.into_solids_m, 0.02);               // r
   }
   const SurfaceParams p = parse_surface_params(scene_with(R"({"method": "spheres"})"));
   EXPECT_EQ(p.level_set.method, LevelSetParams::Method::kSpheres);
@@ -78,7 +79,7 @@ TEST(SurfaceParams, StorageOptions) {
 TEST(SurfaceParams, ReadsEveryKey) {
   const SurfaceParams p = parse_surface_params(scene_with(
       R"({"voxel_size": 0.004, "radius_scale": 1.5, "half_width": 4, "min_radius": 1.0, "velocity": false,
-          "mesh": true, "mesh_adaptivity": 0.3,
+          "mesh": true, "mesh_adaptivity": 0.3, "into_solids": 2.5,
           "filters": [{"op": "dilate", "radii": 2}, {"op": "gaussian", "width": 2, "iterations": 3},
                       {"op": "mean_curvature"}, {"op": "erode", "radii": 0.5}]})"));
   EXPECT_DOUBLE_EQ(p.level_set.voxel_size_m, 0.004);
@@ -88,6 +89,8 @@ TEST(SurfaceParams, ReadsEveryKey) {
   EXPECT_FALSE(p.level_set.velocity);
   EXPECT_TRUE(p.mesh);
   EXPECT_DOUBLE_EQ(p.mesh_adaptivity, 0.3);
+  EXPECT_DOUBLE_EQ(p.into_solids_m, 0.05);
+  EXPECT_DOUBLE_EQ(parse_surface_params(scene_with(R"({"into_solids": 0})")).into_solids_m, 0);
   ASSERT_EQ(p.level_set.filters.size(), 4u);
   EXPECT_DOUBLE_EQ(p.level_set.filters[0].distance_m, 0.04);
   EXPECT_EQ(p.level_set.filters[1].width_voxels, 2);
@@ -110,6 +113,8 @@ TEST(SurfaceParams, ErrorsNameFileAndField) {
   EXPECT_NE(error_of(R"({"filters": {"op": "erode"}})").find("surface.filters: expected an array"), std::string::npos);
   EXPECT_NE(error_of(R"({"method": "anisotropic"})").find("surface.method"), std::string::npos);
   EXPECT_NE(error_of(R"({"mesh_adaptivity": 2})").find("surface.mesh_adaptivity"), std::string::npos);
+  EXPECT_NE(error_of(R"({"into_solids": 9})").find("surface.into_solids: expected"), std::string::npos);
+  EXPECT_NE(error_of(R"({"into_solids": -1})").find("surface.into_solids"), std::string::npos);
   EXPECT_NE(error_of(R"([1, 2])").find("surface: expected an object"), std::string::npos);
 }
 

@@ -75,14 +75,16 @@ TEST_F(SurfaceStage, WritesLevelSetAndMeshPerFrameAndSkipsFinishedFrames) {
   EXPECT_NEAR(info.grids[0].voxel_size_m[0], 0.01, 1e-9);
   EXPECT_EQ(info.grids[1].name, "vel");
   // Frame 2 is a 4 x 5 x 4 block of 0.04 m cells: the mesh spans its box (bounds below), and it is the
-  // mesh of the scene's default method on that frame. Its volume is pinned on larger bodies in
-  // density_test.cpp; on a block only 4 cells across the colour field's rounded edges and corners take
-  // 13 % of the box (printed).
+  // mesh of the scene's default method on that frame, carried into the floor it rests on
+  // (solid_contact_test.cpp). Its volume is pinned on larger bodies in density_test.cpp; on a block
+  // only 4 cells across the colour field's rounded edges and corners take 13 % of the box, and the part
+  // in the floor adds some back (printed).
   const TriangleMesh m = read_mesh_ply(ply);
   const double box = 4 * 5 * 4 * std::pow(0.04, 3);
+  const SurfaceParams params = parse_surface_params(scene);
   const double direct = mesh_signed_volume(
       build_surface(read_particle_frame_vdb(frame_path(dir_ + "/particles", "particles", 2, "vdb")),
-                    parse_surface_params(scene).level_set)
+                    params.level_set, scene_solids(scene, params).contact)
           .mesh(0));
   EXPECT_NEAR(mesh_signed_volume(m), direct, 1e-4 * direct);
   std::printf("  mesh / box volume %.4f\n", mesh_signed_volume(m) / box);

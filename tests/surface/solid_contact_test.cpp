@@ -1,0 +1,154 @@
+// The liquid carried into the solids (surface/level_set.h, SolidContact): a
+// pool resting on a wall must not end in a face a fraction of a voxel from
+// the wall's face (the renderer cannot tell the two apart: black specks,
+// issue 9). It reaches `depth` into the solid and meets it at a right angle;
+// the free surface away from the solid is untouched.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <memory>
+
+#include "../mesh/mesh_test_util.h"
+#include "surface/level_set.h"
+#include "surface/surface_params.h"
+#include "surface_test_util.h"
+
+namespace vslsph {
+namespace {
+
+constexpr float kR = 0.01f;
+constexpr double kVoxel = 0.5 * kR;
+
+LevelSetParams density_params() {
+  LevelSetParams p;
+  p.method = LevelSetParams::Method::kDensity;
+  p.voxel_size_m = kVoxel;
+  p.droplet_radius_m = default_droplet_radii() * kR;
+  return p;
+}
+
+// The surface stage's contact: offset 1.5 voxels, depth two; the solids' distance grids reach
+// offset + depth + 2 voxels (surface/surface_stage.cpp).
+constexpr double kOffset = 1.5 * kVoxel, kDepth = 2 * kVoxel, kReach = kOffset + kDepth + 2 * kVoxel;
+
+SolidContact contact_with(const SolidField& solids) {
+  SolidContact c;
+  c.solids = &solids;
+  c.offset_m = kOffset;
+  c.depth_m = kDepth;
+  return c;
+}
+
+ObstacleDesc box_obstacle(const Vec3& lo, const Vec3& hi, ObstacleMode mode) {
+  ObstacleDesc o;
+  o.mesh.mesh = std::make_shared<const TriMesh>(test::box_mesh(lo, hi));
+  o.mode = mode;
+  return o;
+}
+
+// A pool of 16 x 6 x 16 particles on the floor (y = 0) of a walled domain
+// whose side walls are far from it.
+struct PoolOnTheFloor : ::testing::Test {
+  const ParticleFrame pool = test::lattice_block({16, 6, 16}, kR);
+  const double lx = 32 * kR, top = 12 * kR;
+  const SolidField walls{{-0.2, 0.0, -0.2}, {0.52, 1.0, 0.52}, {}, kVoxel, kReach};
+};
+
+TEST_F(PoolOnTheFloor, WithoutContactTheBottomFaceLiesOnTheFloor) {
+  // What the renderer was given before: the pool's bottom face within half a voxel of the floor's face.
+  const SurfaceVolume s = build_surface(pool, density_params());
+  const double bottom = 0.5 * top - test::zero_crossing(s, {0.5 * lx, 0.5 * top, 0.5 * lx}, {0, -1, 0}, top);
+  EXPECT_LT(std::abs(bottom), 0.5 * kVoxel) << "bottom face at y = " << bottom << " m";
+}
+
+TEST_F(PoolOnTheFloor, ReachesDepthIntoTheFloorWithNoFaceAtIt) {
+  const SolidContact c = contact_with(walls);
+  const SurfaceVolume s = build_surface(pool, density_params(), c);
+  for (double x : {0.25 * lx, 0.5 * lx, 0.75 * lx}) {
+    // From the middle of the pool down: the first zero crossing is the cap, depth into the floor.
+    const double bottom = 0.5 * top - test::zero_crossing(s, {x, 0.5 * top, 0.5 * lx}, {0, -1, 0}, top);
+    EXPECT_NEAR(bottom, -c.depth_m, 0.5 * kVoxel) << "x = " << x;
+    for (double y = 0.5 * top; y > -0.75 * c.depth_m; y -= 0.3 * kVoxel)
+      EXPECT_LT(s.signed_distance({x, y, 0.5 * lx}), 0.0) << "outside the liquid at x = " << x << ", y = " << y;
+  }
+}
+
+TEST_F(PoolOnTheFloor, SideFacesMeetTheFloorAtARightAngleAndStayPutAbove) {
+  const SurfaceVolume plain = build_surface(pool, density_params());
+  const SolidContact c = contact_with(walls);
+  const SurfaceVolume s = build_surface(pool, density_params(), c);
+  // The side face x = 0 from inside, at heights above the offset (unchanged) and below it (the face
+  // at the offset, carried down into the floor).
+  auto side = [&](const SurfaceVolume& v, double y) {
+    return 0.5 * lx - test::zero_crossing(v, {0.5 * lx, y, 0.5 * lx}, {-1, 0, 0}, lx);
+  };
+  for (double y : {0.3 * top, 0.5 * top, 0.7 * top})
+    EXPECT_NEAR(side(s, y), side(plain, y), 0.05 * kVoxel) << "y = " << y;
+  // Below the offset every voxel row holds the liquid's values at the offset: a vertical face, within a
+  // voxel's interpolation of the face at the offset.
+  const double at_floor = side(s, 0.0);
+  EXPECT_NEAR(at_floor, side(s, c.offset_m), 0.25 * kVoxel);
+  for (double y : {0.5 * c.offset_m, -0.5 * c.depth_m})
+    EXPECT_NEAR(side(s, y), at_floor, 0.01 * kVoxel) << "y = " << y;
+  // The top face is the free surface: untouched.
+  const double t = 0.5 * top + test::zero_crossing(s, {0.5 * lx, 0.5 * top, 0.5 * lx}, {0, 1, 0}, top);
+  const double tp = 0.5 * top + test::zero_crossing(plain, {0.5 * lx, 0.5 * top, 0.5 * lx}, {0, 1, 0}, top);
+  EXPECT_NEAR(t, tp, 0.01 * kVoxel);
+}
+
+TEST(SolidContact, PoolOnAMeshObstacleReachesIntoIt) {
+  // The same pool on the top face (y = 0.2 m) of a cube obstacle, no domain walls.
+  const ParticleFrame pool = test::lattice_block({16, 6, 16}, kR, {0.0f, 0.2f, 0.0f});
+  const std::vector<ObstacleDesc> cube = {box_obstacle(Vec3(-0.1, -0.1, -0.1), Vec3(0.42, 0.2, 0.42),
+                                                       ObstacleMode::kObstacle)};
+  const SolidField solids({}, {}, cube, kVoxel, kReach);
+  const SurfaceVolume s = build_surface(pool, density_params(), contact_with(solids));
+  const double mid = 0.2 + 6 * kR;
+  const double bottom = mid - test::zero_crossing(s, {0.16, mid, 0.16}, {0, -1, 0}, 0.12);
+  EXPECT_NEAR(bottom, 0.2 - kDepth, 0.5 * kVoxel);
+  EXPECT_LT(s.signed_distance({0.16, 0.2, 0.16}), 0.0);
+}
+
+TEST(SolidField, DistancesAndNormalsOfTheDomainAndOfMeshes) {
+  std::array<double, 3> n{};
+  // The walled domain: positive inside, the normal into it from the nearest face.
+  const SolidField box({0, 0, 0}, {1, 1, 1}, {}, kVoxel, kReach);
+  EXPECT_NEAR(box.distance({0.5, 0.02, 0.5}, &n), 0.02, 1e-12);
+  EXPECT_EQ(n, (std::array<double, 3>{0, 1, 0}));
+  EXPECT_NEAR(box.distance({0.5, 0.5, 0.97}, &n), 0.03, 1e-12);
+  EXPECT_EQ(n, (std::array<double, 3>{0, 0, -1}));
+  EXPECT_NEAR(box.distance({0.5, -0.01, 0.5}, &n), -0.01, 1e-12);
+  EXPECT_EQ(n, (std::array<double, 3>{0, 1, 0}));
+  // An obstacle: positive outside the mesh, the normal out of it; within a voxel of the exact distance
+  // (OpenVDB's narrow band). A container: the opposite sign.
+  const Vec3 lo(0.3, 0.3, 0.3), hi(0.7, 0.7, 0.7);
+  const SolidField ob({}, {}, {box_obstacle(lo, hi, ObstacleMode::kObstacle)}, kVoxel, kReach);
+  EXPECT_NEAR(ob.distance({0.5, 0.71, 0.5}, &n), 0.01, 0.2 * kVoxel);
+  EXPECT_NEAR(n[1], 1.0, 0.02);
+  EXPECT_NEAR(ob.distance({0.5, 0.69, 0.5}, &n), -0.01, 0.2 * kVoxel);
+  EXPECT_NEAR(n[1], 1.0, 0.02);
+  EXPECT_NEAR(ob.distance({0.31, 0.5, 0.5}, &n), -0.01, 0.2 * kVoxel);
+  EXPECT_NEAR(n[0], -1.0, 0.02);
+  const SolidField vessel({}, {}, {box_obstacle(lo, hi, ObstacleMode::kContainer)}, kVoxel, kReach);
+  EXPECT_NEAR(vessel.distance({0.5, 0.69, 0.5}, &n), 0.01, 0.2 * kVoxel);
+  EXPECT_NEAR(n[1], -1.0, 0.02);
+  // Both: the nearer solid wins.
+  const SolidField both({0, 0, 0}, {1, 1, 1}, {box_obstacle(lo, hi, ObstacleMode::kObstacle)}, kVoxel,
+                        kReach);
+  EXPECT_NEAR(both.distance({0.5, 0.72, 0.5}, &n), 0.02, 0.2 * kVoxel);
+  EXPECT_NEAR(n[1], 1.0, 0.02);
+  // Beyond its reach a mesh's distance is the reach.
+  EXPECT_NEAR(ob.distance({0.5, 0.75, 0.5}, &n), kReach, 1e-6);
+  EXPECT_NEAR(both.distance({0.5, 0.98, 0.5}, &n), 0.02, 1e-9);
+  EXPECT_EQ(n, (std::array<double, 3>{0, -1, 0}));
+}
+
+TEST(SolidContact, RejectsAContactWithoutOffsetOrDepth) {
+  const SolidField walls({0, 0, 0}, {1, 1, 1}, {}, kVoxel, kReach);
+  SolidContact c;
+  c.solids = &walls;
+  EXPECT_THROW(build_surface(test::lattice_block({2, 2, 2}, kR), density_params(), c), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace vslsph
