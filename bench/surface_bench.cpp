@@ -24,6 +24,7 @@
 #include "sim/simulation.h"
 #include "surface/level_set.h"
 #include "surface/surface_params.h"
+#include "surface/surface_stage.h"
 
 namespace {
 
@@ -79,9 +80,13 @@ void BM_SurfaceFrame(benchmark::State& state) {
   RasterStats last;
   double raster_s = 0, filter_s = 0, write_s = 0;
   std::size_t voxels = 0, too_small = 0;
+  // The stage's contact with the scene's walls and obstacles, at this voxel (built once, as the stage does).
+  SurfaceParams at_voxel = surface_params;
+  at_voxel.level_set.voxel_size_m = params.voxel_size_m;
+  const SceneSolids solids = scene_solids(scene, at_voxel);
   const std::clock_t cpu0 = std::clock();
   for (auto _ : state) {
-    const SurfaceVolume volume = build_surface(frame, params);
+    const SurfaceVolume volume = build_surface(frame, params, solids.contact);
     const auto t0 = std::chrono::steady_clock::now();
     volume.write_vdb(path, 1, frame.time_s, surface_params.vdb);
     write_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

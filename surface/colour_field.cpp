@@ -13,6 +13,7 @@ constexpr int kCoarse = 4;                       // coarse lattice spacing, voxe
 constexpr std::size_t kMaxDense = std::size_t(1) << 26;
 
 int floor_div(int a, int b) { return a >= 0 ? a / b : -((-a + b - 1) / b); }
+int floor_mod(int a, int b) { return a - b * floor_div(a, b); }
 
 // The cubic spline's shape, W(r, h) = 8 / (pi h^3) * shape(r / h) (sim/kernels.h).
 inline float spline_shape(float q) {
@@ -149,7 +150,7 @@ ColourField::BlockKind ColourField::classify(const std::array<int, 3>& o, double
   return BlockKind::kSurface;
 }
 
-void ColourField::evaluate(const std::array<int, 3>& o, float* c, float* cv) const {
+void ColourField::evaluate(const std::array<int, 3>& o, float* c, float* cv, int cv_stride) const {
   constexpr int kVoxels = kBlock * kBlock * kBlock;
   std::fill(c, c + kVoxels, 0.f);
   if (cv) std::fill(cv, cv + 3 * kVoxels, 0.f);
@@ -185,18 +186,17 @@ void ColourField::evaluate(const std::array<int, 3>& o, float* c, float* cv) con
               const int k0 = std::max(lo[2], int(std::ceil(p.x[2] - half)));
               const int k1 = std::min(hi[2], int(std::floor(p.x[2] + half)));
               float* crow = c + (((i - o[0]) << 6) | ((j - o[1]) << 3)) - o[2];
-              if (!cv) {
-                for (int k = k0; k <= k1; ++k) {
-                  const float e = float(k) - p.x[2];
-                  crow[k] += p.scale * spline_shape_branchless(std::sqrt(ab + e * e) * inv_h);
-                }
-                continue;
-              }
-              float* vrow = cv + 3 * ((((i - o[0]) << 6) | ((j - o[1]) << 3)) - o[2]);
               for (int k = k0; k <= k1; ++k) {
                 const float e = float(k) - p.x[2];
+                crow[k] += p.scale * spline_shape_branchless(std::sqrt(ab + e * e) * inv_h);
+              }
+              if (!cv || floor_mod(i, cv_stride) != 0 || floor_mod(j, cv_stride) != 0) continue;
+              // The velocity sum on its own, coarser lattice: a second pass over the row's multiples of
+              // the stride (at stride 2, an eighth of the voxels).
+              float* vrow = cv + 3 * ((((i - o[0]) << 6) | ((j - o[1]) << 3)) - o[2]);
+              for (int k = k0 + floor_mod(-k0, cv_stride); k <= k1; k += cv_stride) {
+                const float e = float(k) - p.x[2];
                 const float w = p.scale * spline_shape_branchless(std::sqrt(ab + e * e) * inv_h);
-                crow[k] += w;
                 vrow[3 * k] += w * p.v[0];
                 vrow[3 * k + 1] += w * p.v[1];
                 vrow[3 * k + 2] += w * p.v[2];

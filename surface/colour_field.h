@@ -48,8 +48,9 @@ class ColourField {
   BlockKind classify(const std::array<int, 3>& origin, double iso, double margin) const;
   /// C at the kBlock^3 voxel centres of the block, at offset
   /// (i << 6) | (j << 3) | k (OpenVDB's leaf order); with cv non-null also
-  /// sum_j V_j W v_j (3 floats a voxel, m/s times C).
-  void evaluate(const std::array<int, 3>& origin, float* c, float* cv) const;
+  /// sum_j V_j W v_j (3 floats a voxel, m/s times C), at the voxels whose
+  /// indices are all multiples of `cv_stride` (1, 2 or 4; zero elsewhere).
+  void evaluate(const std::array<int, 3>& origin, float* c, float* cv, int cv_stride = 1) const;
   /// C at a world point (all particles whose support reaches it), for tests.
   double value(const std::array<double, 3>& p_m) const;
 

@@ -27,7 +27,8 @@
 //  3. The velocity grid "vel" holds the velocity of the closest particle per
 //     voxel of the rasterised band (ParticlesToLevelSet's attribute transfer),
 //     restricted to the final band's topology; voxels that only the filters
-//     added carry zero.
+//     added carry zero. It is stored at LevelSetParams::velocity_voxels times
+//     the voxel (the density method's too).
 
 #include <array>
 #include <cstddef>
@@ -96,6 +97,12 @@ struct LevelSetParams {
   double min_radius_voxels = 1.5;   ///< OpenVDB's Rmin: smaller spheres are skipped and counted
   std::vector<FilterStep> filters;  ///< applied in order after rasterising
   bool velocity = true;             ///< also build the "vel" grid
+  /// "vel"'s voxel, in surface voxels (1, 2 or 4): the SPH velocity has no
+  /// detail finer than the particles' spacing (2 r, four voxels at the default
+  /// r / 2), so a grid of twice the voxel holds what the particles carry in an
+  /// eighth of the voxels. Its voxel (I, J, K) is the surface's voxel
+  /// (2I, 2J, 2K), kept where a voxel of its 2^3 cell is in the final band.
+  int velocity_voxels = 2;
 };
 
 /// How write_vdb stores the grids (scene keys surface.half_float and
@@ -120,6 +127,7 @@ struct RasterStats {
   std::size_t surface_blocks = 0, interior_blocks = 0;      ///< density: 8^3 blocks evaluated / filled
   std::size_t droplets = 0;  ///< density: particles outside the colour-field surface (balls and spray points)
   double rebuild_s = 0, droplets_s = 0;  ///< density: of rasterise_s, the distance from C and the droplets, s
+  double into_solids_m = 0;  ///< how far the liquid was carried into the solids (SolidContact::depth_m), m; 0: not
 };
 
 /// A finished surface: the level set "surface" and optionally "vel". Opaque:
@@ -197,8 +205,7 @@ class SolidField {
 /// level set is replaced by its value at `offset_m` out along the solid's
 /// normal (the liquid meets the wall at a right angle), down to `depth_m`
 /// inside the solid, where a cap closes it. What a renderer sees is the solid's
-/// face with the liquid on it, as Houdini's fluid surfacing does with its
-/// collision volume.
+/// face with the liquid on it.
 struct SolidContact {
   const SolidField* solids = nullptr;  ///< null: the level set is left as rasterised
   double offset_m = 0;                 ///< > 0: sampling distance out of the solid, m

@@ -28,6 +28,7 @@
 
 #include "sim/io/atomic_file.h"
 #include "sim/io/vdb_archive.h"
+#include "sim/mesh/mesh_query.h"
 #include "surface/colour_field.h"
 #include "surface/level_set.h"
 
@@ -178,15 +179,16 @@ FloatGrid::Ptr density_level_set(const ParticleFrame& frame, const LevelSetParam
     std::vector<float> cb(kVoxels), cvb(vel ? 3 * kVoxels : 0);
     for (std::size_t s = r.begin(); s != r.end(); ++s) {
       const auto& o = blocks[surface_blocks[s]];
-      field.evaluate(o, cb.data(), vel ? cvb.data() : nullptr);
+      field.evaluate(o, cb.data(), vel ? cvb.data() : nullptr, params.velocity_voxels);
       const openvdb::Coord origin(o[0], o[1], o[2]);
       auto* leaf = new FloatLeaf(origin, iso, true);
       for (int n = 0; n < kVoxels; ++n) leaf->setValueOnly(openvdb::Index(n), iso - cb[n]);
       leaves[s] = leaf;
       if (vel) {
         auto* vleaf = new VecLeaf(origin, Vec3s(0.f), false);
+        const int m = params.velocity_voxels - 1;  // the stride's multiples: a power of two, leaf-aligned
         for (int n = 0; n < kVoxels; ++n)
-          if (cb[n] > 0)
+          if (cb[n] > 0 && ((n >> 6) & m) == 0 && ((n >> 3) & m) == 0 && (n & m) == 0)
             vleaf->setValueOn(openvdb::Index(n),
                               Vec3s(cvb[3 * n] / cb[n], cvb[3 * n + 1] / cb[n], cvb[3 * n + 2] / cb[n]));
         vleaves[s] = vleaf;
@@ -314,7 +316,8 @@ struct SolidField::Impl {
   bool walls = false;
   openvdb::Vec3d lo, hi;  // the walled domain, m
   std::vector<MeshSolid> meshes;
-  double reach_m = 0;
+  bool containers = false;  // some mesh is a container
+  double voxel_m = 0, reach_m = 0;
 };
 
 namespace {
@@ -332,14 +335,24 @@ class SolidProbe {
   // The signed distance (positive in the fluid's region) and, when it is below
   // `need_normal_below`, the normal into the fluid (zero if unknown).
   double distance(const openvdb::Vec3d& x, openvdb::Vec3d* n, double need_normal_below) {
+    // The fluid's region: inside the walls, outside every obstacle, inside some container (the
+    // simulation's rule, sim/mesh/obstacle_set.h): the minimum over the walls, the obstacles and the
+    // containers' maximum.
     double best = std::numeric_limits<double>::infinity();
     int which = -2;  // -1: the domain box; k >= 0: mesh k
     openvdb::Vec3d box_normal(0);
     if (s_.walls) best = box_distance(x, &box_normal), which = -1;
+    double in_container = -std::numeric_limits<double>::infinity();
+    int container = -2;
     for (std::size_t k = 0; k < acc_.size(); ++k) {
       const double d = mesh_distance(k, x);
-      if (d < best) best = d, which = int(k);
+      if (s_.meshes[k].container) {
+        if (d > in_container) in_container = d, container = int(k);
+      } else if (d < best) {
+        best = d, which = int(k);
+      }
     }
+    if (container >= 0 && in_container < best) best = in_container, which = container;
     *n = openvdb::Vec3d(0);
     if (!(best < need_normal_below)) return best;
     if (which == -1) {
@@ -387,33 +400,81 @@ class SolidProbe {
   std::vector<FloatGrid::ConstAccessor> acc_;
 };
 
+// Whether a leaf of the liquid's grid (8^3 voxels at `origin`) may hold a
+// voxel within `reach_m` of a solid, or deep inside one. The grids share the
+// transform, so a mesh's band has a leaf at the same origin wherever a voxel is
+// within its reach; without one, the leaf is all far outside or all deep inside.
+bool near_solid(const SolidField::Impl& s, const openvdb::Coord& origin, double reach_m) {
+  if (s.walls) {
+    const openvdb::Vec3d centre = (origin.asVec3d() + 0.5 * (FloatLeaf::DIM - 1)) * s.voxel_m;
+    const openvdb::Vec3d a = centre - s.lo, b = s.hi - centre;
+    if (std::min({a[0], a[1], a[2], b[0], b[1], b[2]}) < reach_m + std::sqrt(3.0) * 0.5 * FloatLeaf::DIM * s.voxel_m)
+      return true;
+  }
+  bool outside_every_container = s.containers;
+  for (const auto& m : s.meshes) {
+    const auto& tree = m.sdf->tree();
+    if (tree.probeConstLeaf(origin)) return true;
+    const bool inside_mesh = tree.getValue(origin) < 0;
+    if (!m.container && inside_mesh) return true;
+    if (m.container && inside_mesh) outside_every_container = false;
+  }
+  return outside_every_container;
+}
+
 // Carries the liquid into the solids (SolidContact in surface/level_set.h):
-// within offset of a solid, phi(x) = max(phi(x + (offset - d) n), -(d + depth)),
-// d the solid distance at x and n its normal. Only the leaves of the liquid's
-// band near a solid are visited: a leaf of a mesh's distance grid at the same
-// origin (the grids share the transform), or near a wall of the domain box.
+// within offset of a solid, phi(x) = max(phi(y), -(d + depth)), d the solid
+// distance at x and y the point `offset` out of the solids along their normals
+// (stepped again where y is still near another face: an edge or a corner).
+// Leaves the liquid will need below its face (depth + the band) are added
+// first; then only leaves near a solid are visited.
 void carry_into_solids(FloatGrid& grid, const SolidContact& c) {
   const SolidField::Impl& s = c.solids->impl();
+  const double dx = grid.voxelSize()[0];
+  if (std::abs(s.voxel_m - dx) > 1e-6 * dx)  // the level set's voxel is a float
+    throw std::invalid_argument("the solids' voxel size differs from the surface's");
   const FloatGrid::ConstPtr source = grid.deepCopy();
   const openvdb::math::Transform& xform = grid.transform();
-  const double dx = grid.voxelSize()[0];
   const float bg = grid.background();
-  const double leaf_reach = c.offset_m + std::sqrt(3.0) * FloatLeaf::DIM * dx;
+  // Where x lies within the offset and the liquid is there, the point sampled for it.
+  auto sample_point = [&](SolidProbe& probe, const openvdb::Vec3d& x, double d, openvdb::Vec3d n) {
+    openvdb::Vec3d y = x + (c.offset_m - d) * n;
+    for (int step = 0; step < 3; ++step) {
+      const double dy = probe.distance(y, &n, c.offset_m - 1e-3 * dx);
+      if (!(dy < c.offset_m - 1e-3 * dx) || n.length() == 0) break;
+      y += (c.offset_m - dy) * n;
+    }
+    return y;
+  };
+
+  // 1. The leaves down to depth + band under every wetted face voxel.
+  {
+    openvdb::tree::LeafManager<const FloatGrid::TreeType> leaves(source->tree());
+    std::vector<std::vector<openvdb::Coord>> touch(leaves.leafCount());
+    const double down = c.depth_m + double(bg);
+    leaves.foreach([&](const FloatLeaf& leaf, std::size_t idx) {
+      if (!near_solid(s, leaf.origin(), c.offset_m)) return;
+      SolidProbe probe(s);
+      auto src = source->getConstAccessor();
+      for (auto it = leaf.cbeginValueAll(); it; ++it) {
+        const openvdb::Vec3d x = xform.indexToWorld(it.getCoord());
+        openvdb::Vec3d n;
+        const double d = probe.distance(x, &n, 0.5 * dx);
+        if (!(std::abs(d) < 0.5 * dx) || n.length() == 0) continue;
+        const openvdb::Vec3d y = sample_point(probe, x, d, n);
+        if (openvdb::tools::BoxSampler::sample(src, xform.worldToIndex(y)) >= 0) continue;
+        for (double t = 4 * dx; t < down + 4 * dx; t += 4 * dx)
+          touch[idx].push_back(xform.worldToIndexCellCentered(x - std::min(t, down) * n));
+      }
+    });
+    for (const auto& coords : touch)
+      for (const openvdb::Coord& ijk : coords) grid.tree().touchLeaf(ijk);
+  }
+
+  // 2. The values.
   openvdb::tree::LeafManager<FloatGrid::TreeType> leaves(grid.tree());
   leaves.foreach([&](FloatLeaf& leaf, std::size_t) {
-    bool near = false;
-    const openvdb::Vec3d centre = xform.indexToWorld(leaf.origin().asVec3d() + 0.5 * (FloatLeaf::DIM - 1));
-    if (s.walls) {
-      const openvdb::Vec3d a = centre - s.lo, b = s.hi - centre;
-      near = std::min({a[0], a[1], a[2], b[0], b[1], b[2]}) < leaf_reach;
-    }
-    for (std::size_t k = 0; !near && k < s.meshes.size(); ++k) {
-      const auto& tree = s.meshes[k].sdf->tree();
-      // No leaf of the mesh's band here: every voxel is beyond its reach, outside (far) or deep inside.
-      near = tree.probeConstLeaf(leaf.origin()) != nullptr ||
-             (tree.getValue(leaf.origin()) < 0) != s.meshes[k].container;
-    }
-    if (!near) return;
+    if (!near_solid(s, leaf.origin(), c.offset_m)) return;
     SolidProbe probe(s);
     auto src = source->getConstAccessor();
     for (auto it = leaf.beginValueAll(); it; ++it) {
@@ -421,15 +482,38 @@ void carry_into_solids(FloatGrid& grid, const SolidContact& c) {
       openvdb::Vec3d n;
       const double d = probe.distance(x, &n, c.offset_m);
       if (!(d < c.offset_m)) continue;
-      double v = bg;
+      double v = bg;  // deep inside a solid, where no normal is known: no liquid
       if (n.length() > 0) {
-        const openvdb::Vec3d y = x + (c.offset_m - d) * n;
+        const openvdb::Vec3d y = sample_point(probe, x, d, n);
         v = std::max(double(openvdb::tools::BoxSampler::sample(src, xform.worldToIndex(y))), -(d + c.depth_m));
       }
       const float f = float(std::clamp(v, -double(bg), double(bg)));
       it.setValue(f);
       it.setValueOn(std::abs(f) < bg);
     }
+  });
+}
+
+// meshToLevelSet signs its band by flood fill from outside, so a mesh with a
+// hole (assets/dragon has 6 open edges) can come out inside-out; the
+// simulation decides inside by a majority of three ray parities
+// (sim/mesh/mesh_query.h), which a small hole does not fool. Every 61st band
+// voxel is checked against that test; on any disagreement every band voxel
+// takes the test's sign.
+void agree_with_inside_test(FloatGrid* sdf, const MeshQuery& query) {
+  const openvdb::math::Transform& xform = sdf->transform();
+  auto inside = [&](const openvdb::Coord& ijk) {
+    const openvdb::Vec3d p = xform.indexToWorld(ijk);
+    return query.inside(Vec3(p[0], p[1], p[2]));
+  };
+  std::size_t seen = 0;
+  bool agree = true;
+  for (auto it = sdf->cbeginValueOn(); it && agree; ++it)
+    if (seen++ % 61 == 0 && std::abs(*it) > 0.5f * float(sdf->voxelSize()[0])) agree = (*it < 0) == inside(it.getCoord());
+  if (agree) return;
+  openvdb::tree::LeafManager<FloatGrid::TreeType> leaves(sdf->tree());
+  leaves.foreach([&](FloatLeaf& leaf, std::size_t) {
+    for (auto it = leaf.beginValueOn(); it; ++it) it.setValue(std::abs(*it) * (inside(it.getCoord()) ? -1.f : 1.f));
   });
 }
 
@@ -442,6 +526,7 @@ SolidField::SolidField(const std::vector<double>& domain_min, const std::vector<
   if (!(voxel_size_m > 0) || !(reach_m > 0))
     throw std::invalid_argument("SolidField: voxel size and reach must be positive lengths in metres");
   impl_->reach_m = reach_m;
+  impl_->voxel_m = voxel_size_m;
   if (domain_min.size() == 3 && domain_max.size() == 3) {
     impl_->walls = true;
     impl_->lo = openvdb::Vec3d(domain_min[0], domain_min[1], domain_min[2]);
@@ -459,6 +544,8 @@ SolidField::SolidField(const std::vector<double>& domain_min, const std::vector<
     Impl::MeshSolid m;
     m.sdf = openvdb::tools::meshToLevelSet<FloatGrid>(*xform, points, triangles, float(reach_m / voxel_size_m));
     m.container = o.mode == ObstacleMode::kContainer;
+    impl_->containers = impl_->containers || m.container;
+    agree_with_inside_test(m.sdf.get(), MeshQuery(*o.mesh.mesh));
     impl_->meshes.push_back(std::move(m));
   }
 }
@@ -579,6 +666,8 @@ void SurfaceVolume::write_vdb(const std::string& path, int frame, double time_s,
   surface->insertMeta("particles", openvdb::Int64Metadata(openvdb::Int64(s.particles)));
   surface->insertMeta("too_small_particles", openvdb::Int64Metadata(openvdb::Int64(s.too_small)));
   surface->insertMeta("radius_scale", openvdb::DoubleMetadata(impl_->radius_scale));
+  // A reader measuring the liquid's volume should know that it reaches this far into the walls and obstacles.
+  surface->insertMeta("into_solids_m", openvdb::DoubleMetadata(s.into_solids_m));
   openvdb::GridCPtrVec grids{surface};
   if (impl_->vel) grids.push_back(impl_->vel);
   openvdb::MetaMap file_meta;
@@ -606,6 +695,8 @@ SurfaceVolume build_surface(const ParticleFrame& frame, const LevelSetParams& pa
   if (density && !(params.iso_fraction > 0 && params.iso_fraction < 1))
     throw std::invalid_argument("iso_fraction must be in (0, 1)");
   if (density && !(params.density_margin > 0)) throw std::invalid_argument("density_margin must be > 0");
+  if (params.velocity_voxels != 1 && params.velocity_voxels != 2 && params.velocity_voxels != 4)
+    throw std::invalid_argument("velocity_voxels must be 1, 2 or 4");
   if (density && !(params.droplet_radius_m >= 0)) throw std::invalid_argument("droplet_radius_m must be >= 0");
   if (density && frame.size() > 0 && frame.h.size() != frame.size())
     throw std::runtime_error("the particle frame has no h attribute (support radius), which the density method needs");
@@ -678,7 +769,10 @@ SurfaceVolume build_surface(const ParticleFrame& frame, const LevelSetParams& pa
       impl->surface, std::vector<FilterStep>(params.filters.begin() + long(first_filter), params.filters.end()));
   impl->surface->setName("surface");
   impl->surface->setGridClass(openvdb::GRID_LEVEL_SET);
-  if (contact.solids && frame.size() > 0) carry_into_solids(*impl->surface, contact);
+  if (contact.solids && frame.size() > 0) {
+    carry_into_solids(*impl->surface, contact);
+    stats.into_solids_m = contact.depth_m;
+  }
   openvdb::tools::pruneLevelSet(impl->surface->tree());
   if (impl->vel) {
     // Drop velocities outside the final surface's band (the raster's dilated
@@ -687,12 +781,25 @@ SurfaceVolume build_surface(const ParticleFrame& frame, const LevelSetParams& pa
     // blocks: keep only its band (a third of the voxels, what motion blur reads).
     const float outside = impl->surface->background() * (1.f - 1e-4f);
     auto acc = impl->surface->getConstAccessor();
-    for (auto it = impl->vel->tree().beginValueOn(); it; ++it)
-      if (density ? !acc.isValueOn(it.getCoord()) : acc.getValue(it.getCoord()) >= outside) {
-        it.setValue(Vec3s(0.f));  // inactive values equal to the background: not stored in the file
-        it.setValueOff();
-      }
-    openvdb::tools::pruneInactive(impl->vel->tree());
+    auto in_band = [&](const openvdb::Coord& ijk) {
+      return density ? acc.isValueOn(ijk) : acc.getValue(ijk) < outside;
+    };
+    // Then onto the coarser lattice (LevelSetParams::velocity_voxels): fine voxel (fI, fJ, fK) becomes
+    // coarse voxel (I, J, K) when a voxel of its f^3 cell is in the band.
+    const int f = params.velocity_voxels;
+    auto coarse = Vec3SGrid::create(Vec3s(0.f));
+    coarse->setTransform(openvdb::math::Transform::createLinearTransform(f * params.voxel_size_m));
+    auto cacc = coarse->getAccessor();
+    for (auto it = impl->vel->cbeginValueOn(); it; ++it) {
+      const openvdb::Coord ijk = it.getCoord();
+      if (((ijk.x() | ijk.y() | ijk.z()) & (f - 1)) != 0) continue;
+      bool keep = false;
+      for (int a = 0; a < f && !keep; ++a)
+        for (int b = 0; b < f && !keep; ++b)
+          for (int c = 0; c < f && !keep; ++c) keep = in_band(ijk.offsetBy(a, b, c));
+      if (keep) cacc.setValueOn(openvdb::Coord(ijk.x() / f, ijk.y() / f, ijk.z() / f), *it);
+    }
+    impl->vel = coarse;
     impl->vel->setName("vel");
     impl->vel->setVectorType(openvdb::VEC_CONTRAVARIANT_RELATIVE);
     impl->vel->setGridClass(openvdb::GRID_UNKNOWN);

@@ -103,6 +103,9 @@ SurfaceParams parse_surface_params(const Scene& scene) {
   p.level_set.min_radius_voxels = s.positive("min_radius", p.level_set.min_radius_voxels, true);
   if (p.level_set.min_radius_voxels > 10) s.fail("min_radius", "expected a value in [0, 10] voxels");
   p.level_set.velocity = s.boolean("velocity", p.level_set.velocity);
+  p.level_set.velocity_voxels = int(s.integer("velocity_voxels", p.level_set.velocity_voxels, 1, 4));
+  if (p.level_set.velocity_voxels == 3)
+    s.fail("velocity_voxels", "expected the \"vel\" grid's voxel in surface voxels: 1, 2 or 4");
   if (s.has("filters")) {
     const nlohmann::json& raw = s.raw("filters");
     if (!raw.is_array()) s.fail("filters", "expected an array of filter objects, got " + json_type_name(raw));

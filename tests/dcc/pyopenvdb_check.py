@@ -15,7 +15,8 @@ checks every surface VDB:
     for, background = half_width * voxel, every active value within
     +-background, negative deep inside the fluid and +background far outside;
     its metadata frame and time_s match the file's frame
-  * "vel" has the same transform, finite values and some motion
+  * "vel" has surface.velocity_voxels (default 2) times its voxel size,
+    finite values and some motion
 
 and every particle VDB Points file (particles/particles_NNNN.vdb). pyopenvdb
 10 has no binding for VDB Points grids (it raises "Tree_ptdataidx32_5_4_3 is
@@ -196,7 +197,7 @@ def find_attribute_descriptor(data, start, end):
 
 
 def check_surface_file(path, frame, fps, voxel, half_width, domain_min, domain_max, inside, outside,
-                       expect_half=True):
+                       expect_half=True, velocity_voxels=2):
     print(f"{path} (frame {frame}, expected voxel {voxel:g} m, half width {half_width:g} voxels)")
     names = [g.name for g in vdb.readAllGridMetadata(path)]
     check(sorted(names) == ["surface", "vel"], f"grids {names} are exactly 'surface' and 'vel'")
@@ -247,7 +248,8 @@ def check_surface_file(path, frame, fps, voxel, half_width, domain_min, domain_m
 
     vel = vdb.read(path, "vel")
     check(isinstance(vel, vdb.Vec3SGrid), f"'vel' is a Vec3SGrid ({type(vel).__name__})")
-    check(all(math.isclose(v, voxel, rel_tol=1e-6) for v in vel.transform.voxelSize()), "'vel' has the same voxel size")
+    check(all(math.isclose(v, velocity_voxels * voxel, rel_tol=1e-6) for v in vel.transform.voxelSize()),
+          f"'vel' has {velocity_voxels} x the voxel size ({vel.transform.voxelSize()[0]:g} m)")
     check(vel.activeVoxelCount() > 0, f"'vel' has {vel.activeVoxelCount()} active voxels")
     # Grid.evalMinMax orders vectors as a whole, not per component: copy the active box to numpy.
     (i0, j0, k0), (i1, j1, k1) = vel.evalActiveVoxelBoundingBox()

@@ -109,6 +109,79 @@ TEST(SolidContact, PoolOnAMeshObstacleReachesIntoIt) {
   EXPECT_LT(s.signed_distance({0.16, 0.2, 0.16}), 0.0);
 }
 
+TEST(SolidContact, DepthBeyondTheBandOnAFloorOffTheLeafGrid) {
+  // The floor at y = 0.013 m (not on a leaf boundary: leaves are 8 voxels = 0.04 m) and a depth of 8
+  // voxels, deeper than the 3-voxel band the liquid brings: the leaves it needs are added.
+  const ParticleFrame pool = test::lattice_block({16, 6, 16}, kR, {0.0f, 0.013f, 0.0f});
+  const SolidField walls({-0.2, 0.013, -0.2}, {0.52, 1.0, 0.52}, {}, kVoxel, kReach);
+  SolidContact c = contact_with(walls);
+  c.depth_m = 8 * kVoxel;
+  const SurfaceVolume s = build_surface(pool, density_params(), c);
+  const double mid = 0.013 + 6 * kR;
+  const double bottom = mid - test::zero_crossing(s, {0.16, mid, 0.16}, {0, -1, 0}, 0.2);
+  EXPECT_NEAR(bottom, 0.013 - c.depth_m, 0.5 * kVoxel);
+  EXPECT_GT(s.signed_distance({0.16, 0.013 - c.depth_m - 2 * kVoxel, 0.16}), 0.0) << "no cap";
+}
+
+TEST(SolidContact, PoolInACornerReachesIntoBothWallsAwayFromTheEdge) {
+  // The pool against the wall x = 0 and on the floor y = 0. Along each face, away from the edge, the
+  // liquid goes into that wall. At the edge itself the colour field rounds the pool's corner (C is
+  // about 1/4 there), and the sample points, stepped out of both faces, land in that rounding: the
+  // edge keeps some of it (printed: where the liquid ends on the diagonal), never more than without.
+  const ParticleFrame pool = test::lattice_block({16, 6, 16}, kR);
+  const SolidField walls({0.0, 0.0, -0.2}, {1.0, 1.0, 0.52}, {}, kVoxel, kReach);
+  const SurfaceVolume plain = build_surface(pool, density_params());
+  const SurfaceVolume s = build_surface(pool, density_params(), contact_with(walls));
+  EXPECT_NEAR(6 * kR - test::zero_crossing(s, {6 * kR, 3 * kR, 0.16}, {-1, 0, 0}, 0.1), -kDepth, 0.5 * kVoxel);
+  EXPECT_NEAR(3 * kR - test::zero_crossing(s, {16 * kR, 3 * kR, 0.16}, {0, -1, 0}, 0.1), -kDepth, 0.5 * kVoxel);
+  const std::array<double, 3> diagonal = {-std::sqrt(0.5), -std::sqrt(0.5), 0};
+  const double edge_plain = test::zero_crossing(plain, {6 * kR, 6 * kR, 0.16}, diagonal, 0.2);
+  const double edge = test::zero_crossing(s, {6 * kR, 6 * kR, 0.16}, diagonal, 0.2);
+  std::printf("  along the diagonal to the edge from (6 r, 6 r): the liquid ends %.2f voxels from the edge "
+              "(%.2f without the contact; negative: inside the walls)\n",
+              (6 * kR * std::sqrt(2.0) - edge) / kVoxel, (6 * kR * std::sqrt(2.0) - edge_plain) / kVoxel);
+  EXPECT_GE(edge, edge_plain - 0.05 * kVoxel);
+}
+
+TEST(SolidContact, LiquidDeepInsideAnObstacleIsRemoved) {
+  // Particles that leaked deep into a cube: no liquid drawn there (the cube is 0.4 m across).
+  const ParticleFrame leaked = test::lattice_block({4, 4, 4}, kR, {0.26f, 0.26f, 0.26f});
+  const std::vector<ObstacleDesc> cube = {box_obstacle(Vec3(0.1, 0.1, 0.1), Vec3(0.5, 0.5, 0.5),
+                                                       ObstacleMode::kObstacle)};
+  const SolidField solids({}, {}, cube, kVoxel, kReach);
+  EXPECT_LT(build_surface(leaked, density_params()).signed_distance({0.3, 0.3, 0.3}), 0.0);
+  const SurfaceVolume s = build_surface(leaked, density_params(), contact_with(solids));
+  EXPECT_GT(s.signed_distance({0.3, 0.3, 0.3}), 0.0);
+}
+
+TEST(SolidContact, PoolInOneOfTwoContainersIsKept) {
+  // The fluid may be inside any container (sim/mesh/obstacle_set.h): a pool in the first of two
+  // vessels stays, and reaches into that vessel's floor.
+  const ParticleFrame pool = test::lattice_block({8, 4, 8}, kR, {0.04f, 0.1f, 0.04f});
+  const std::vector<ObstacleDesc> vessels = {
+      box_obstacle(Vec3(0.0, 0.1, 0.0), Vec3(0.24, 0.4, 0.24), ObstacleMode::kContainer),
+      box_obstacle(Vec3(0.5, 0.1, 0.0), Vec3(0.74, 0.4, 0.24), ObstacleMode::kContainer)};
+  const SolidField solids({}, {}, vessels, kVoxel, kReach);
+  const SurfaceVolume s = build_surface(pool, density_params(), contact_with(solids));
+  EXPECT_LT(s.signed_distance({0.12, 0.14, 0.12}), 0.0) << "the pool is gone";
+  const double bottom = 0.14 - test::zero_crossing(s, {0.12, 0.14, 0.12}, {0, -1, 0}, 0.1);
+  EXPECT_NEAR(bottom, 0.1 - kDepth, 0.5 * kVoxel);
+}
+
+TEST(SolidField, AMeshWithAHoleKeepsItsInside) {
+  // A cube with one triangle missing: OpenVDB's flood fill would see its inside as outside; the
+  // simulation's inside test (three ray parities) decides.
+  TriMesh open = test::box_mesh(Vec3(0.3, 0.3, 0.3), Vec3(0.7, 0.7, 0.7));
+  open.triangles.pop_back();
+  ObstacleDesc o;
+  o.mesh.mesh = std::make_shared<const TriMesh>(open);
+  const SolidField f({}, {}, {o}, kVoxel, kReach);
+  std::array<double, 3> n{};
+  for (const std::array<double, 3>& p : {std::array<double, 3>{0.5, 0.69, 0.5}, {0.31, 0.5, 0.5}, {0.5, 0.5, 0.68}})
+    EXPECT_LT(f.distance(p, &n), 0.0) << p[0] << " " << p[1] << " " << p[2];
+  EXPECT_GT(f.distance({0.5, 0.71, 0.5}, &n), 0.0);
+}
+
 TEST(SolidField, DistancesAndNormalsOfTheDomainAndOfMeshes) {
   std::array<double, 3> n{};
   // The walled domain: positive inside, the normal into it from the nearest face.
@@ -143,11 +216,14 @@ TEST(SolidField, DistancesAndNormalsOfTheDomainAndOfMeshes) {
   EXPECT_EQ(n, (std::array<double, 3>{0, -1, 0}));
 }
 
-TEST(SolidContact, RejectsAContactWithoutOffsetOrDepth) {
+TEST(SolidContact, RejectsAContactWithoutOffsetOrDepthOrAtAnotherVoxel) {
   const SolidField walls({0, 0, 0}, {1, 1, 1}, {}, kVoxel, kReach);
   SolidContact c;
   c.solids = &walls;
   EXPECT_THROW(build_surface(test::lattice_block({2, 2, 2}, kR), density_params(), c), std::invalid_argument);
+  const SolidField coarse({0, 0, 0}, {1, 1, 1}, {}, 2 * kVoxel, kReach);
+  EXPECT_THROW(build_surface(test::lattice_block({2, 2, 2}, kR), density_params(), contact_with(coarse)),
+               std::invalid_argument);
 }
 
 }  // namespace

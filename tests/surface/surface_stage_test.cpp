@@ -67,13 +67,15 @@ TEST_F(SurfaceStage, WritesLevelSetAndMeshPerFrameAndSkipsFinishedFrames) {
   for (const auto& e : fs::directory_iterator(dir_ + "/surface"))
     EXPECT_EQ(e.path().string().find(".tmp-"), std::string::npos) << "stray temporary " << e.path();
 
-  // The VDB holds a level set "surface" at the scene's voxel size (r / 2) and "vel".
+  // The VDB holds a level set "surface" at the scene's voxel size (r / 2) and "vel" at twice it.
   const FileInfo info = inspect_file(vdb);
   ASSERT_EQ(info.grids.size(), 2u);
   EXPECT_EQ(info.grids[0].name, "surface");
   EXPECT_EQ(info.grids[0].grid_class, "level set");
   EXPECT_NEAR(info.grids[0].voxel_size_m[0], 0.01, 1e-9);
   EXPECT_EQ(info.grids[1].name, "vel");
+  EXPECT_NEAR(info.grids[1].voxel_size_m[0], 0.02, 1e-9);  // surface.velocity_voxels: twice the voxel
+  EXPECT_LT(info.grids[1].active_voxels * 4, info.grids[0].active_voxels);
   // Frame 2 is a 4 x 5 x 4 block of 0.04 m cells: the mesh spans its box (bounds below), and it is the
   // mesh of the scene's default method on that frame, carried into the floor it rests on
   // (solid_contact_test.cpp). Its volume is pinned on larger bodies in density_test.cpp; on a block
