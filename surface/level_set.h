@@ -205,7 +205,11 @@ class SolidField {
 /// level set is replaced by its value at `offset_m` out along the solid's
 /// normal (the liquid meets the wall at a right angle), down to `depth_m`
 /// inside the solid, where a cap closes it. What a renderer sees is the solid's
-/// face with the liquid on it.
+/// face with the liquid on it. The density method does better at the walled
+/// domain: its colour field also has each particle's mirror images in the
+/// walls its support reaches, so the liquid crosses a wall at a right angle
+/// (edges and corners too, where the colour field would otherwise round the
+/// liquid off), and the walls only get the cap.
 struct SolidContact {
   const SolidField* solids = nullptr;  ///< null: the level set is left as rasterised
   double offset_m = 0;                 ///< > 0: sampling distance out of the solid, m

@@ -147,13 +147,57 @@ class DropletParticles {
 // which meshes and re-rasterises, was 20x slower on 131k particles); the
 // SPH-averaged velocity sum_j V_j W v_j / C in the surface blocks; then the
 // droplets.
-FloatGrid::Ptr density_level_set(const ParticleFrame& frame, const LevelSetParams& params, Vec3SGrid::Ptr* vel,
-                                 RasterStats* stats, SprayPoints* spray) {
+// `frame` plus the mirror image of every particle in each wall of the box
+// [lo, hi] that its support reaches (two or three images near an edge or a
+// corner), velocity mirrored too. The colour field of a liquid against a wall
+// is then what it would be in the bulk, so its iso surface crosses the wall at
+// a right angle, where without images C falls to 1/2 at a wall's face (the
+// liquid's face lies on the wall's) and to about 1/4 along an edge.
+ParticleFrame with_wall_images(const ParticleFrame& frame, const openvdb::Vec3d& lo, const openvdb::Vec3d& hi) {
+  ParticleFrame out = frame;
+  for (std::size_t i = 0; i < frame.size(); ++i) {
+    const auto& p = frame.position[i];
+    const double h = frame.h[i];
+    // Per axis: the reflections this particle's support reaches (none, or the low or the high face).
+    std::array<std::array<double, 2>, 3> planes{};
+    std::array<int, 3> count{};
+    bool inside = true;
+    for (int a = 0; a < 3; ++a) {
+      inside = inside && p[a] >= lo[a] && p[a] <= hi[a];
+      if (p[a] - lo[a] < h) planes[a][count[a]++] = lo[a];
+      if (hi[a] - p[a] < h) planes[a][count[a]++] = hi[a];
+    }
+    if (!inside || count[0] + count[1] + count[2] == 0) continue;
+    for (int ix = -1; ix < count[0]; ++ix)
+      for (int iy = -1; iy < count[1]; ++iy)
+        for (int iz = -1; iz < count[2]; ++iz) {
+          if (ix < 0 && iy < 0 && iz < 0) continue;  // the particle itself
+          const int pick[3] = {ix, iy, iz};
+          std::array<float, 3> q = p, v = frame.velocity[i];
+          for (int a = 0; a < 3; ++a)
+            if (pick[a] >= 0) q[a] = float(2 * planes[a][pick[a]] - p[a]), v[a] = -v[a];
+          out.position.push_back(q);
+          out.velocity.push_back(v);
+          out.pscale.push_back(frame.pscale[i]);
+          out.h.push_back(frame.h[i]);
+          if (!frame.density.empty()) out.density.push_back(frame.density[i]);
+          if (!frame.neighbors.empty()) out.neighbors.push_back(frame.neighbors[i]);
+          if (!frame.id.empty()) out.id.push_back(frame.id[i]);
+        }
+  }
+  return out;
+}
+
+// `field_frame`: the particles of the colour field (frame with its wall
+// images, or frame); the droplets are frame's own.
+FloatGrid::Ptr density_level_set(const ParticleFrame& frame, const ParticleFrame& field_frame,
+                                 const LevelSetParams& params, Vec3SGrid::Ptr* vel, RasterStats* stats,
+                                 SprayPoints* spray) {
   using FloatLeaf = FloatGrid::TreeType::LeafNodeType;
   using VecLeaf = Vec3SGrid::TreeType::LeafNodeType;
   const double dx = params.voxel_size_m;
   const float iso = float(params.iso_fraction);
-  const ColourField field(frame, dx);
+  const ColourField field(field_frame, dx);
   const auto& blocks = field.blocks();
   std::vector<ColourField::BlockKind> kind(blocks.size());
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, blocks.size(), 64), [&](const auto& r) {
@@ -328,8 +372,18 @@ using FloatLeaf = FloatGrid::TreeType::LeafNodeType;
 // thread-safe: one probe per task).
 class SolidProbe {
  public:
-  explicit SolidProbe(const SolidField::Impl& s) : s_(s) {
+  // walls_mirrored: the domain's walls take no part in distance() (the colour
+  // field has the particles' mirror images there already); wall_distance()
+  // still gives them.
+  explicit SolidProbe(const SolidField::Impl& s, bool walls_mirrored = false)
+      : s_(s), walls_(s.walls && !walls_mirrored) {
     for (const auto& m : s.meshes) acc_.push_back(m.sdf->getConstAccessor());
+  }
+
+  // The walled domain's distance alone (+infinity without walls).
+  double wall_distance(const openvdb::Vec3d& x) const {
+    openvdb::Vec3d n;
+    return s_.walls ? box_distance(x, &n) : std::numeric_limits<double>::infinity();
   }
 
   // The signed distance (positive in the fluid's region) and, when it is below
@@ -341,7 +395,7 @@ class SolidProbe {
     double best = std::numeric_limits<double>::infinity();
     int which = -2;  // -1: the domain box; k >= 0: mesh k
     openvdb::Vec3d box_normal(0);
-    if (s_.walls) best = box_distance(x, &box_normal), which = -1;
+    if (walls_) best = box_distance(x, &box_normal), which = -1;
     double in_container = -std::numeric_limits<double>::infinity();
     int container = -2;
     for (std::size_t k = 0; k < acc_.size(); ++k) {
@@ -397,6 +451,7 @@ class SolidProbe {
   }
 
   const SolidField::Impl& s_;
+  bool walls_;
   std::vector<FloatGrid::ConstAccessor> acc_;
 };
 
@@ -427,8 +482,11 @@ bool near_solid(const SolidField::Impl& s, const openvdb::Coord& origin, double 
 // distance at x and y the point `offset` out of the solids along their normals
 // (stepped again where y is still near another face: an edge or a corner).
 // Leaves the liquid will need below its face (depth + the band) are added
-// first; then only leaves near a solid are visited.
-void carry_into_solids(FloatGrid& grid, const SolidContact& c) {
+// first; then only leaves near a solid are visited. With walls_mirrored (the
+// density method: the colour field holds the particles' mirror images in the
+// domain's walls, so the liquid already crosses them at a right angle, edges
+// and corners included) the walls only get the cap.
+void carry_into_solids(FloatGrid& grid, const SolidContact& c, bool walls_mirrored) {
   const SolidField::Impl& s = c.solids->impl();
   const double dx = grid.voxelSize()[0];
   if (std::abs(s.voxel_m - dx) > 1e-6 * dx)  // the level set's voxel is a float
@@ -454,7 +512,7 @@ void carry_into_solids(FloatGrid& grid, const SolidContact& c) {
     const double down = c.depth_m + double(bg);
     leaves.foreach([&](const FloatLeaf& leaf, std::size_t idx) {
       if (!near_solid(s, leaf.origin(), c.offset_m)) return;
-      SolidProbe probe(s);
+      SolidProbe probe(s, walls_mirrored);
       auto src = source->getConstAccessor();
       for (auto it = leaf.cbeginValueAll(); it; ++it) {
         const openvdb::Vec3d x = xform.indexToWorld(it.getCoord());
@@ -475,18 +533,20 @@ void carry_into_solids(FloatGrid& grid, const SolidContact& c) {
   openvdb::tree::LeafManager<FloatGrid::TreeType> leaves(grid.tree());
   leaves.foreach([&](FloatLeaf& leaf, std::size_t) {
     if (!near_solid(s, leaf.origin(), c.offset_m)) return;
-    SolidProbe probe(s);
+    SolidProbe probe(s, walls_mirrored);
     auto src = source->getConstAccessor();
     for (auto it = leaf.beginValueAll(); it; ++it) {
       const openvdb::Vec3d x = xform.indexToWorld(it.getCoord());
       openvdb::Vec3d n;
       const double d = probe.distance(x, &n, c.offset_m);
-      if (!(d < c.offset_m)) continue;
-      double v = bg;  // deep inside a solid, where no normal is known: no liquid
-      if (n.length() > 0) {
-        const openvdb::Vec3d y = sample_point(probe, x, d, n);
-        v = std::max(double(openvdb::tools::BoxSampler::sample(src, xform.worldToIndex(y))), -(d + c.depth_m));
+      const double wall = walls_mirrored ? probe.wall_distance(x) : d;
+      if (!(d < c.offset_m) && !(wall < 0)) continue;
+      double v = *it;  // in a mirrored wall: the liquid as the colour field has it
+      if (d < c.offset_m) {
+        v = bg;  // deep inside a solid, where no normal is known: no liquid
+        if (n.length() > 0) v = openvdb::tools::BoxSampler::sample(src, xform.worldToIndex(sample_point(probe, x, d, n)));
       }
+      v = std::max(v, -(std::min(d, wall) + c.depth_m));
       const float f = float(std::clamp(v, -double(bg), double(bg)));
       it.setValue(f);
       it.setValueOn(std::abs(f) < bg);
@@ -736,7 +796,12 @@ SurfaceVolume build_surface(const ParticleFrame& frame, const LevelSetParams& pa
     ++first_filter;
   }
   if (density && frame.size() > 0) {
-    impl->surface = density_level_set(frame, params, params.velocity ? &impl->vel : nullptr, &stats, &impl->spray);
+    // With walls, the colour field also has the particles' mirror images in them (with_wall_images).
+    const bool images = contact.solids && contact.solids->impl().walls;
+    const ParticleFrame imaged =
+        images ? with_wall_images(frame, contact.solids->impl().lo, contact.solids->impl().hi) : ParticleFrame();
+    impl->surface = density_level_set(frame, images ? imaged : frame, params, params.velocity ? &impl->vel : nullptr,
+                                      &stats, &impl->spray);
     impl->surface->setGridClass(openvdb::GRID_LEVEL_SET);  // the filters' LevelSetTracker insists
     if (params.blur_iterations > 0) {
       // A Gaussian blur of the distance band, droplet balls included, as a plain grid filter: one pass per
@@ -770,7 +835,7 @@ SurfaceVolume build_surface(const ParticleFrame& frame, const LevelSetParams& pa
   impl->surface->setName("surface");
   impl->surface->setGridClass(openvdb::GRID_LEVEL_SET);
   if (contact.solids && frame.size() > 0) {
-    carry_into_solids(*impl->surface, contact);
+    carry_into_solids(*impl->surface, contact, density && contact.solids->impl().walls);
     stats.into_solids_m = contact.depth_m;
   }
   openvdb::tools::pruneLevelSet(impl->surface->tree());

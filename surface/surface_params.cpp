@@ -116,8 +116,8 @@ SurfaceParams parse_surface_params(const Scene& scene) {
     }
   }
   p.into_solids_m = s.positive("into_solids", p.into_solids_m / r, true) * r;
-  if (p.into_solids_m > 8 * r)
-    s.fail("into_solids", "expected how far the liquid reaches into the solids in particle radii, a number in [0, 8]");
+  if (p.into_solids_m > 4 * r)
+    s.fail("into_solids", "expected how far the liquid reaches into the solids in particle radii, a number in [0, 4]");
   p.mesh = s.boolean("mesh", p.mesh);
   p.mesh_adaptivity = s.number("mesh_adaptivity", p.mesh_adaptivity);
   if (p.mesh_adaptivity < 0 || p.mesh_adaptivity > 1) s.fail("mesh_adaptivity", "expected a number in [0, 1]");

@@ -123,11 +123,11 @@ TEST(SolidContact, DepthBeyondTheBandOnAFloorOffTheLeafGrid) {
   EXPECT_GT(s.signed_distance({0.16, 0.013 - c.depth_m - 2 * kVoxel, 0.16}), 0.0) << "no cap";
 }
 
-TEST(SolidContact, PoolInACornerReachesIntoBothWallsAwayFromTheEdge) {
-  // The pool against the wall x = 0 and on the floor y = 0. Along each face, away from the edge, the
-  // liquid goes into that wall. At the edge itself the colour field rounds the pool's corner (C is
-  // about 1/4 there), and the sample points, stepped out of both faces, land in that rounding: the
-  // edge keeps some of it (printed: where the liquid ends on the diagonal), never more than without.
+TEST(SolidContact, PoolInACornerFillsTheEdge) {
+  // The pool against the wall x = 0 and on the floor y = 0. Without the contact, the colour field rounds
+  // the pool's corner (C is about 1/4 on the edge) and the liquid ends 1.5 voxels short of the edge on the
+  // diagonal. With the walls' mirror images (the density method) the edge is bulk: the liquid goes on
+  // past it into both walls, to the caps (printed).
   const ParticleFrame pool = test::lattice_block({16, 6, 16}, kR);
   const SolidField walls({0.0, 0.0, -0.2}, {1.0, 1.0, 0.52}, {}, kVoxel, kReach);
   const SurfaceVolume plain = build_surface(pool, density_params());
@@ -135,12 +135,13 @@ TEST(SolidContact, PoolInACornerReachesIntoBothWallsAwayFromTheEdge) {
   EXPECT_NEAR(6 * kR - test::zero_crossing(s, {6 * kR, 3 * kR, 0.16}, {-1, 0, 0}, 0.1), -kDepth, 0.5 * kVoxel);
   EXPECT_NEAR(3 * kR - test::zero_crossing(s, {16 * kR, 3 * kR, 0.16}, {0, -1, 0}, 0.1), -kDepth, 0.5 * kVoxel);
   const std::array<double, 3> diagonal = {-std::sqrt(0.5), -std::sqrt(0.5), 0};
-  const double edge_plain = test::zero_crossing(plain, {6 * kR, 6 * kR, 0.16}, diagonal, 0.2);
-  const double edge = test::zero_crossing(s, {6 * kR, 6 * kR, 0.16}, diagonal, 0.2);
-  std::printf("  along the diagonal to the edge from (6 r, 6 r): the liquid ends %.2f voxels from the edge "
-              "(%.2f without the contact; negative: inside the walls)\n",
-              (6 * kR * std::sqrt(2.0) - edge) / kVoxel, (6 * kR * std::sqrt(2.0) - edge_plain) / kVoxel);
-  EXPECT_GE(edge, edge_plain - 0.05 * kVoxel);
+  const double to_edge = 6 * kR * std::sqrt(2.0);
+  const double edge_plain = to_edge - test::zero_crossing(plain, {6 * kR, 6 * kR, 0.16}, diagonal, 0.2);
+  const double edge = to_edge - test::zero_crossing(s, {6 * kR, 6 * kR, 0.16}, diagonal, 0.2);
+  std::printf("  on the diagonal the liquid ends %.2f voxels from the edge (%.2f without the contact; "
+              "negative: past it, inside the walls)\n", edge / kVoxel, edge_plain / kVoxel);
+  EXPECT_GT(edge_plain, kVoxel);
+  EXPECT_LT(edge, -1.5 * kVoxel);
 }
 
 TEST(SolidContact, LiquidDeepInsideAnObstacleIsRemoved) {

@@ -113,7 +113,7 @@ TEST(SurfaceParams, ErrorsNameFileAndField) {
   EXPECT_NE(error_of(R"({"filters": {"op": "erode"}})").find("surface.filters: expected an array"), std::string::npos);
   EXPECT_NE(error_of(R"({"method": "anisotropic"})").find("surface.method"), std::string::npos);
   EXPECT_NE(error_of(R"({"mesh_adaptivity": 2})").find("surface.mesh_adaptivity"), std::string::npos);
-  EXPECT_NE(error_of(R"({"into_solids": 9})").find("surface.into_solids: expected"), std::string::npos);
+  EXPECT_NE(error_of(R"({"into_solids": 5})").find("surface.into_solids: expected"), std::string::npos);
   EXPECT_NE(error_of(R"({"into_solids": -1})").find("surface.into_solids"), std::string::npos);
   EXPECT_NE(error_of(R"([1, 2])").find("surface: expected an object"), std::string::npos);
 }
