@@ -101,7 +101,8 @@ struct LevelSetParams {
   /// detail finer than the particles' spacing (2 r, four voxels at the default
   /// r / 2), so a grid of twice the voxel holds what the particles carry in an
   /// eighth of the voxels. Its voxel (I, J, K) is the surface's voxel
-  /// (2I, 2J, 2K), kept where a voxel of its 2^3 cell is in the final band.
+  /// (2I, 2J, 2K), kept where a surface voxel within one coarse voxel of it
+  /// is in the final band (what trilinear sampling in the band reads).
   int velocity_voxels = 2;
 };
 

@@ -12,6 +12,7 @@
 #include <openvdb/tools/MeshToVolume.h>
 #include <openvdb/tools/ParticlesToLevelSet.h>
 #include <openvdb/tools/Prune.h>
+#include <openvdb/tools/SignedFloodFill.h>
 #include <openvdb/tools/VolumeToMesh.h>
 #include <openvdb/tree/LeafManager.h>
 
@@ -173,11 +174,12 @@ ParticleFrame with_wall_images(const ParticleFrame& frame, const openvdb::Vec3d&
         for (int iz = -1; iz < count[2]; ++iz) {
           if (ix < 0 && iy < 0 && iz < 0) continue;  // the particle itself
           const int pick[3] = {ix, iy, iz};
-          std::array<float, 3> q = p, v = frame.velocity[i];
+          const bool moving = !frame.velocity.empty();
+          std::array<float, 3> q = p, v = moving ? frame.velocity[i] : std::array<float, 3>{};
           for (int a = 0; a < 3; ++a)
             if (pick[a] >= 0) q[a] = float(2 * planes[a][pick[a]] - p[a]), v[a] = -v[a];
           out.position.push_back(q);
-          out.velocity.push_back(v);
+          if (moving) out.velocity.push_back(v);
           out.pscale.push_back(frame.pscale[i]);
           out.h.push_back(frame.h[i]);
           if (!frame.density.empty()) out.density.push_back(frame.density[i]);
@@ -505,6 +507,27 @@ void carry_into_solids(FloatGrid& grid, const SolidContact& c, bool walls_mirror
     return y;
   };
 
+  // 0. Liquid tiles (inactive, negative: the colour field's interior blocks, the wall images' too) that
+  // reach out of the walled box become leaves there, so that the cap below reaches every voxel.
+  if (s.walls) {
+    std::vector<openvdb::Coord> split;
+    for (auto it = grid.tree().cbeginValueAll(); it; ++it) {
+      if (!it.isTileValue() || *it >= 0) continue;
+      openvdb::CoordBBox b;
+      it.getBoundingBox(b);
+      constexpr int kLeaf = int(FloatLeaf::DIM);
+      for (int i = b.min().x(); i <= b.max().x(); i += kLeaf)
+        for (int j = b.min().y(); j <= b.max().y(); j += kLeaf)
+          for (int k = b.min().z(); k <= b.max().z(); k += kLeaf) {
+            const openvdb::Vec3d lo = openvdb::Vec3d(i, j, k) * dx, hi = lo + openvdb::Vec3d(kLeaf - 1) * dx;
+            const bool inside_box = lo[0] >= s.lo[0] && lo[1] >= s.lo[1] && lo[2] >= s.lo[2] && hi[0] <= s.hi[0] &&
+                                    hi[1] <= s.hi[1] && hi[2] <= s.hi[2];
+            if (!inside_box) split.emplace_back(i, j, k);
+          }
+    }
+    for (const openvdb::Coord& ijk : split) grid.tree().touchLeaf(ijk);
+  }
+
   // 1. The leaves down to depth + band under every wetted face voxel.
   {
     openvdb::tree::LeafManager<const FloatGrid::TreeType> leaves(source->tree());
@@ -575,6 +598,7 @@ void agree_with_inside_test(FloatGrid* sdf, const MeshQuery& query) {
   leaves.foreach([&](FloatLeaf& leaf, std::size_t) {
     for (auto it = leaf.beginValueOn(); it; ++it) it.setValue(std::abs(*it) * (inside(it.getCoord()) ? -1.f : 1.f));
   });
+  openvdb::tools::signedFloodFill(sdf->tree());  // the inactive values and tiles inside, from the band's signs
 }
 
 }  // namespace
@@ -858,10 +882,12 @@ SurfaceVolume build_surface(const ParticleFrame& frame, const LevelSetParams& pa
     for (auto it = impl->vel->cbeginValueOn(); it; ++it) {
       const openvdb::Coord ijk = it.getCoord();
       if (((ijk.x() | ijk.y() | ijk.z()) & (f - 1)) != 0) continue;
+      // Trilinear sampling anywhere between coarse nodes I - 1 and I + 1 reads node I: keep it when a fine
+      // voxel of that span is in the band.
       bool keep = false;
-      for (int a = 0; a < f && !keep; ++a)
-        for (int b = 0; b < f && !keep; ++b)
-          for (int c = 0; c < f && !keep; ++c) keep = in_band(ijk.offsetBy(a, b, c));
+      for (int a = 1 - f; a < f && !keep; ++a)
+        for (int b = 1 - f; b < f && !keep; ++b)
+          for (int c = 1 - f; c < f && !keep; ++c) keep = in_band(ijk.offsetBy(a, b, c));
       if (keep) cacc.setValueOn(openvdb::Coord(ijk.x() / f, ijk.y() / f, ijk.z() / f), *it);
     }
     impl->vel = coarse;

@@ -367,15 +367,17 @@ def main():
         variants[d] = {**surf, **extra}
 
     expect_half = surf.get("half_float", True)
+    vel_voxels = surf.get("velocity_voxels", 2)  # docs/scene-format.md: "vel" at twice the voxel by default
     for k in range(1, frames + 1):
         check_surface_file(os.path.join(a, "surface", f"surface_{k:04d}.vdb"), k, fps, scene_voxel, half_width,
-                           dmin, dmax, inside, outside, expect_half)
+                           dmin, dmax, inside, outside, expect_half, vel_voxels)
     check_surface_file(os.path.join(b, "surface", "surface_0001.vdb"), 1, fps, args.voxel, half_width, dmin,
-                       dmax, inside, outside, expect_half)
+                       dmax, inside, outside, expect_half, vel_voxels)
     for d, options in variants.items():
         print(f"  note  surface options {json.dumps(options)}")
         check_surface_file(os.path.join(d, "surface", "surface_0001.vdb"), 1, fps, scene_voxel, half_width, dmin,
-                           dmax, inside, outside, options.get("half_float", True))
+                           dmax, inside, outside, options.get("half_float", True),
+                           options.get("velocity_voxels", vel_voxels))
     for k in (1, frames):
         check_points_file(os.path.join(a, "particles", f"particles_{k:04d}.vdb"), k, fps)
 

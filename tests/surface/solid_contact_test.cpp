@@ -109,18 +109,38 @@ TEST(SolidContact, PoolOnAMeshObstacleReachesIntoIt) {
   EXPECT_LT(s.signed_distance({0.16, 0.2, 0.16}), 0.0);
 }
 
-TEST(SolidContact, DepthBeyondTheBandOnAFloorOffTheLeafGrid) {
-  // The floor at y = 0.013 m (not on a leaf boundary: leaves are 8 voxels = 0.04 m) and a depth of 8
-  // voxels, deeper than the 3-voxel band the liquid brings: the leaves it needs are added.
+TEST(SolidContact, DepthBeyondTheBandOnAMeshFloorOffTheLeafGrid) {
+  // A cube obstacle's top face at y = 0.013 m (not on a leaf boundary: leaves are 8 voxels = 0.04 m) and a
+  // depth of 8 voxels, deeper than the 3-voxel band the liquid brings: the leaves it needs are added.
   const ParticleFrame pool = test::lattice_block({16, 6, 16}, kR, {0.0f, 0.013f, 0.0f});
-  const SolidField walls({-0.2, 0.013, -0.2}, {0.52, 1.0, 0.52}, {}, kVoxel, kReach);
-  SolidContact c = contact_with(walls);
-  c.depth_m = 8 * kVoxel;
+  const std::vector<ObstacleDesc> cube = {box_obstacle(Vec3(-0.1, -0.2, -0.1), Vec3(0.42, 0.013, 0.42),
+                                                       ObstacleMode::kObstacle)};
+  SolidContact probe_depth;
+  probe_depth.depth_m = 8 * kVoxel;
+  const SolidField solids({}, {}, cube, kVoxel, kOffset + probe_depth.depth_m + 2 * kVoxel);
+  SolidContact c = contact_with(solids);
+  c.depth_m = probe_depth.depth_m;
   const SurfaceVolume s = build_surface(pool, density_params(), c);
   const double mid = 0.013 + 6 * kR;
-  const double bottom = mid - test::zero_crossing(s, {0.16, mid, 0.16}, {0, -1, 0}, 0.2);
-  EXPECT_NEAR(bottom, 0.013 - c.depth_m, 0.5 * kVoxel);
+  for (double x : {0.08, 0.16, 0.24}) {
+    const double bottom = mid - test::zero_crossing(s, {x, mid, 0.16}, {0, -1, 0}, 0.2);
+    EXPECT_NEAR(bottom, 0.013 - c.depth_m, 0.5 * kVoxel) << "x = " << x;
+  }
   EXPECT_GT(s.signed_distance({0.16, 0.013 - c.depth_m - 2 * kVoxel, 0.16}), 0.0) << "no cap";
+}
+
+TEST(SolidContact, ThickPoolOnAWalledFloorOffTheLeafGridIsCappedEverywhere) {
+  // The walls' mirror images make the colour field's interior blocks reach into the floor; blocks that
+  // straddle the floor's face (at y = 0.013 m, off the 8-voxel grid) must be capped like the rest.
+  const ParticleFrame pool = test::lattice_block({16, 12, 16}, kR, {0.0f, 0.013f, 0.0f});
+  const SolidField walls({-0.2, 0.013, -0.2}, {0.52, 1.0, 0.52}, {}, kVoxel, kReach);
+  const SurfaceVolume s = build_surface(pool, density_params(), contact_with(walls));
+  const double mid = 0.013 + 12 * kR;
+  for (double x = 0.05; x < 0.28; x += 0.037)
+    for (double z : {0.07, 0.16, 0.25}) {
+      const double bottom = mid - test::zero_crossing(s, {x, mid, z}, {0, -1, 0}, 0.3);
+      EXPECT_NEAR(bottom, 0.013 - kDepth, 0.5 * kVoxel) << "x = " << x << ", z = " << z;
+    }
 }
 
 TEST(SolidContact, PoolInACornerFillsTheEdge) {
@@ -178,7 +198,9 @@ TEST(SolidField, AMeshWithAHoleKeepsItsInside) {
   o.mesh.mesh = std::make_shared<const TriMesh>(open);
   const SolidField f({}, {}, {o}, kVoxel, kReach);
   std::array<double, 3> n{};
-  for (const std::array<double, 3>& p : {std::array<double, 3>{0.5, 0.69, 0.5}, {0.31, 0.5, 0.5}, {0.5, 0.5, 0.68}})
+  // In the band, and deep inside (the inactive values and tiles follow the band's signs).
+  for (const std::array<double, 3>& p :
+       {std::array<double, 3>{0.5, 0.69, 0.5}, {0.31, 0.5, 0.5}, {0.5, 0.5, 0.68}, {0.5, 0.5, 0.5}})
     EXPECT_LT(f.distance(p, &n), 0.0) << p[0] << " " << p[1] << " " << p[2];
   EXPECT_GT(f.distance({0.5, 0.71, 0.5}, &n), 0.0);
 }
