@@ -391,9 +391,32 @@ class SolidProbe {
   // The signed distance (positive in the fluid's region) and, when it is below
   // `need_normal_below`, the normal into the fluid (zero if unknown).
   double distance(const openvdb::Vec3d& x, openvdb::Vec3d* n, double need_normal_below) {
+    return distance_with(x, n, need_normal_below, [&](std::size_t k, const openvdb::Coord& step) {
+      const double h = s_.meshes[k].sdf->voxelSize()[0];
+      return mesh_distance(k, x + step.asVec3d() * h);
+    });
+  }
+
+  // distance() at the centre x of voxel ijk of a grid with the solids'
+  // transform: the mesh grids are read at their voxels, with no interpolation
+  // (the carry's passes visit every voxel near a mesh: a third of the time).
+  double distance_at_voxel(const openvdb::Coord& ijk, const openvdb::Vec3d& x, openvdb::Vec3d* n,
+                           double need_normal_below) {
+    return distance_with(x, n, need_normal_below, [&](std::size_t k, const openvdb::Coord& step) {
+      const double d = acc_[k].getValue(ijk + step);
+      return s_.meshes[k].container ? -d : d;
+    });
+  }
+
+ private:
+  // mesh_at(k, step): mesh k's signed distance (positive in the fluid's
+  // region) at x + step voxels, step in {-1, 0, 1}^3.
+  template <class MeshAt>
+  double distance_with(const openvdb::Vec3d& x, openvdb::Vec3d* n, double need_normal_below, MeshAt mesh_at) {
     // The fluid's region: inside the walls, outside every obstacle, inside some container (the
     // simulation's rule, sim/mesh/obstacle_set.h): the minimum over the walls, the obstacles and the
     // containers' maximum.
+    const openvdb::Coord here(0, 0, 0);
     double best = std::numeric_limits<double>::infinity();
     int which = -2;  // -1: the domain box; k >= 0: mesh k
     openvdb::Vec3d box_normal(0);
@@ -401,7 +424,7 @@ class SolidProbe {
     double in_container = -std::numeric_limits<double>::infinity();
     int container = -2;
     for (std::size_t k = 0; k < acc_.size(); ++k) {
-      const double d = mesh_distance(k, x);
+      const double d = mesh_at(k, here);
       if (s_.meshes[k].container) {
         if (d > in_container) in_container = d, container = int(k);
       } else if (d < best) {
@@ -415,12 +438,11 @@ class SolidProbe {
       *n = box_normal;
     } else if (which >= 0) {
       if (std::abs(best) >= s_.reach_m * (1 - 1e-3)) return best;  // beyond the band: no normal
-      const double h = s_.meshes[std::size_t(which)].sdf->voxelSize()[0];
       openvdb::Vec3d g;
       for (int a = 0; a < 3; ++a) {
-        openvdb::Vec3d e(0);
-        e[a] = h;
-        g[a] = mesh_distance(std::size_t(which), x + e) - mesh_distance(std::size_t(which), x - e);
+        openvdb::Coord e(0, 0, 0);
+        e[a] = 1;
+        g[a] = mesh_at(std::size_t(which), e) - mesh_at(std::size_t(which), -e);
       }
       if (g.length() > 0) *n = g / g.length();
     }
@@ -540,7 +562,7 @@ void carry_into_solids(FloatGrid& grid, const SolidContact& c, bool walls_mirror
       for (auto it = leaf.cbeginValueAll(); it; ++it) {
         const openvdb::Vec3d x = xform.indexToWorld(it.getCoord());
         openvdb::Vec3d n;
-        const double d = probe.distance(x, &n, 0.5 * dx);
+        const double d = probe.distance_at_voxel(it.getCoord(), x, &n, 0.5 * dx);
         if (!(std::abs(d) < 0.5 * dx) || n.length() == 0) continue;
         const openvdb::Vec3d y = sample_point(probe, x, d, n);
         if (openvdb::tools::BoxSampler::sample(src, xform.worldToIndex(y)) >= 0) continue;
@@ -561,7 +583,7 @@ void carry_into_solids(FloatGrid& grid, const SolidContact& c, bool walls_mirror
     for (auto it = leaf.beginValueAll(); it; ++it) {
       const openvdb::Vec3d x = xform.indexToWorld(it.getCoord());
       openvdb::Vec3d n;
-      const double d = probe.distance(x, &n, c.offset_m);
+      const double d = probe.distance_at_voxel(it.getCoord(), x, &n, c.offset_m);
       const double wall = walls_mirrored ? probe.wall_distance(x) : d;
       if (!(d < c.offset_m) && !(wall < 0)) continue;
       double v = *it;  // in a mirrored wall: the liquid as the colour field has it
