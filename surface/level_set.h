@@ -102,7 +102,8 @@ struct LevelSetParams {
   /// r / 2), so a grid of twice the voxel holds what the particles carry in an
   /// eighth of the voxels. Its voxel (I, J, K) is the surface's voxel
   /// (2I, 2J, 2K), kept where a surface voxel within one coarse voxel of it
-  /// is in the final band (what trilinear sampling in the band reads).
+  /// is in the final band, so that sampling within a voxel of the surface
+  /// reads no dropped node.
   int velocity_voxels = 2;
 };
 

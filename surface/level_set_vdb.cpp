@@ -533,7 +533,9 @@ void carry_into_solids(FloatGrid& grid, const SolidContact& c, bool walls_mirror
   // reach out of the walled box become leaves there, so that the cap below reaches every voxel.
   if (s.walls) {
     std::vector<openvdb::Coord> split;
-    for (auto it = grid.tree().cbeginValueAll(); it; ++it) {
+    auto it = grid.tree().cbeginValueAll();
+    it.setMaxDepth(FloatGrid::TreeType::ValueAllCIter::LEAF_DEPTH - 1);  // the tiles, not the leaves' voxels
+    for (; it; ++it) {
       if (!it.isTileValue() || *it >= 0) continue;
       openvdb::CoordBBox b;
       it.getBoundingBox(b);

@@ -189,6 +189,34 @@ TEST(SolidContact, PoolInOneOfTwoContainersIsKept) {
   EXPECT_NEAR(bottom, 0.1 - kDepth, 0.5 * kVoxel);
 }
 
+TEST(SolidContact, WallImagesOfAFrameWithoutVelocities) {
+  // A particle file may have no velocities ("vel" is then not built): the wall images must not read them.
+  ParticleFrame pool = test::lattice_block({8, 4, 8}, kR);
+  pool.velocity.clear();
+  const SolidField walls({0.0, 0.0, 0.0}, {1.0, 1.0, 1.0}, {}, kVoxel, kReach);
+  LevelSetParams p = density_params();
+  p.velocity = false;
+  const SurfaceVolume s = build_surface(pool, p, contact_with(walls));
+  EXPECT_LT(s.signed_distance({0.08, 0.0, 0.08}), 0.0);
+}
+
+TEST(SolidContact, CoarseVelocityHoldsAcrossTheBand) {
+  // "vel" at 2 and 4 voxels: trilinear sampling within a voxel of the surface (where motion blur reads it)
+  // gets the particles' velocity, not zeros from dropped nodes (a node is kept when the band reaches it
+  // from either side). Towards the band's edge, as on the fine grid, the kept nodes end.
+  ParticleFrame pool = test::lattice_block({12, 12, 12}, kR);
+  for (auto& v : pool.velocity) v = {0.5f, -1.f, 0.25f};
+  for (int f : {2, 4}) {
+    LevelSetParams p = density_params();
+    p.velocity_voxels = f;
+    const SurfaceVolume s = build_surface(pool, p);
+    for (double above : {-1.0, -0.5, 0.0, 0.5, 1.0}) {  // voxels from the top face (y = 0.24 m)
+      const auto v = s.velocity({0.12, 0.24 + above * kVoxel, 0.12});
+      EXPECT_NEAR(v[1], -1.0, 1e-3) << "velocity_voxels " << f << ", " << above << " voxels from the top";
+    }
+  }
+}
+
 TEST(SolidField, AMeshWithAHoleKeepsItsInside) {
   // A cube with one triangle missing: OpenVDB's flood fill would see its inside as outside; the
   // simulation's inside test (three ray parities) decides.
