@@ -5,6 +5,10 @@
 #include <stdexcept>
 #include <string>
 
+#if defined(__AVX__)
+#include <immintrin.h>
+#endif
+
 namespace vslsph {
 namespace {
 
@@ -27,6 +31,29 @@ inline float spline_shape_branchless(float q) {
   q = std::min(q, 1.f);
   const float f = 1.f - q, inner = 6.f * q * q * (q - 1.f) + 1.f, outer = 2.f * f * f * f;
   return q <= 0.5f ? inner : outer;
+}
+
+// w[k] = scale * shape(sqrt(ab + (z0 + k)^2) / h), k = 0..7: one row of a block
+// along z, whole (zero beyond the support). The same operations in the same
+// order on both paths, so the sums do not depend on the instruction set.
+inline void row_weights(float z0, float ab, float inv_h, float scale, float* w) {
+#if defined(__AVX__)
+  const __m256 e = _mm256_add_ps(_mm256_set1_ps(z0), _mm256_setr_ps(0.f, 1.f, 2.f, 3.f, 4.f, 5.f, 6.f, 7.f));
+  const __m256 one = _mm256_set1_ps(1.f);
+  const __m256 r = _mm256_sqrt_ps(_mm256_add_ps(_mm256_set1_ps(ab), _mm256_mul_ps(e, e)));
+  const __m256 q = _mm256_min_ps(_mm256_mul_ps(r, _mm256_set1_ps(inv_h)), one);
+  const __m256 f = _mm256_sub_ps(one, q);
+  const __m256 inner =
+      _mm256_add_ps(_mm256_mul_ps(_mm256_mul_ps(_mm256_mul_ps(_mm256_set1_ps(6.f), q), q), _mm256_sub_ps(q, one)), one);
+  const __m256 outer = _mm256_mul_ps(_mm256_mul_ps(_mm256_mul_ps(_mm256_set1_ps(2.f), f), f), f);
+  const __m256 shape = _mm256_blendv_ps(outer, inner, _mm256_cmp_ps(q, _mm256_set1_ps(0.5f), _CMP_LE_OQ));
+  _mm256_storeu_ps(w, _mm256_mul_ps(_mm256_set1_ps(scale), shape));
+#else
+  for (int k = 0; k < 8; ++k) {
+    const float e = z0 + float(k);
+    w[k] = scale * spline_shape_branchless(std::sqrt(ab + e * e) * inv_h);
+  }
+#endif
 }
 
 std::size_t dense_size(const std::array<int, 3>& n, const char* what) {
@@ -176,30 +203,27 @@ void ColourField::evaluate(const std::array<int, 3>& o, float* c, float* cv, int
           }
           if (empty) continue;
           const float inv_h = 1.f / p.h, h2 = p.h * p.h;
+          // Every row is the block's 8 voxels along z, computed whole (row_weights: one vector of 8
+          // lanes), where a row cut to the support (1-8 voxels) ran scalar. A voxel beyond the support
+          // gets shape(1) = 0 exactly, so the sums are those of the cut rows.
+          const float z0 = float(o[2]) - p.x[2];
           for (int i = lo[0]; i <= hi[0]; ++i) {
             const float a = float(i) - p.x[0];
             for (int j = lo[1]; j <= hi[1]; ++j) {
               const float b = float(j) - p.x[1], ab = a * a + b * b;
               if (ab >= h2) continue;
-              // The row's k range inside the support, so that the loop has no test (it vectorises).
-              const float half = std::sqrt(h2 - ab);
-              const int k0 = std::max(lo[2], int(std::ceil(p.x[2] - half)));
-              const int k1 = std::min(hi[2], int(std::floor(p.x[2] + half)));
-              float* crow = c + (((i - o[0]) << 6) | ((j - o[1]) << 3)) - o[2];
-              for (int k = k0; k <= k1; ++k) {
-                const float e = float(k) - p.x[2];
-                crow[k] += p.scale * spline_shape_branchless(std::sqrt(ab + e * e) * inv_h);
-              }
+              float w[kBlock];
+              row_weights(z0, ab, inv_h, p.scale, w);
+              float* crow = c + (((i - o[0]) << 6) | ((j - o[1]) << 3));
+              for (int k = 0; k < kBlock; ++k) crow[k] += w[k];
               if (!cv || floor_mod(i, cv_stride) != 0 || floor_mod(j, cv_stride) != 0) continue;
-              // The velocity sum on its own, coarser lattice: a second pass over the row's multiples of
-              // the stride (at stride 2, an eighth of the voxels).
-              float* vrow = cv + 3 * ((((i - o[0]) << 6) | ((j - o[1]) << 3)) - o[2]);
-              for (int k = k0 + floor_mod(-k0, cv_stride); k <= k1; k += cv_stride) {
-                const float e = float(k) - p.x[2];
-                const float w = p.scale * spline_shape_branchless(std::sqrt(ab + e * e) * inv_h);
-                vrow[3 * k] += w * p.v[0];
-                vrow[3 * k + 1] += w * p.v[1];
-                vrow[3 * k + 2] += w * p.v[2];
+              // The velocity sum on its own, coarser lattice (block origins are multiples of the stride):
+              // at stride 2, an eighth of the voxels.
+              float* vrow = cv + 3 * (((i - o[0]) << 6) | ((j - o[1]) << 3));
+              for (int k = 0; k < kBlock; k += cv_stride) {
+                vrow[3 * k] += w[k] * p.v[0];
+                vrow[3 * k + 1] += w[k] * p.v[1];
+                vrow[3 * k + 2] += w[k] * p.v[2];
               }
             }
           }

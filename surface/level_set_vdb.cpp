@@ -32,8 +32,68 @@
 #include "sim/mesh/mesh_query.h"
 #include "surface/colour_field.h"
 #include "surface/level_set.h"
+#include "surface/vdb_blur.h"
 
 namespace vslsph {
+
+void gaussian_blur(openvdb::FloatGrid& grid, int w, int iterations) {
+  using FloatGrid = openvdb::FloatGrid;
+  using FloatLeaf = FloatGrid::TreeType::LeafNodeType;
+  constexpr int kDim = int(FloatLeaf::DIM);
+  if (w > kDim) {
+    openvdb::tools::Filter<FloatGrid> blur(grid);
+    blur.gaussian(w, iterations);
+    return;
+  }
+  openvdb::tree::LeafManager<FloatGrid::TreeType> leaves(grid.tree(), 1);
+  const float frac = 1.f / float(2 * w + 1);
+  const FloatGrid::TreeType& tree = grid.tree();
+  auto pass = [&](int axis) {
+    const int stride = axis == 0 ? 64 : axis == 1 ? 8 : 1;
+    leaves.foreach([&](FloatLeaf& leaf, std::size_t n) {
+      const float* in = leaf.buffer().data();
+      float* out = leaves.getBuffer(n, 1).data();
+      // The neighbours along the axis (their voxels next to this leaf), or the uniform value there.
+      const FloatLeaf* side[2];
+      float fill[2];
+      auto acc = grid.getConstAccessor();
+      for (int k = 0; k < 2; ++k) {
+        openvdb::Coord o = leaf.origin();
+        o[axis] += k ? kDim : -kDim;
+        side[k] = tree.probeConstLeaf(o);
+        fill[k] = side[k] ? 0.f : acc.getValue(o);
+      }
+      const auto& mask = leaf.getValueMask();
+      for (int line = 0; line < kDim * kDim; ++line) {
+        // The first voxel of the line: the other two coordinates from `line`.
+        const int u = line / kDim, v = line % kDim;
+        const int base = axis == 0 ? (u << 3) | v : axis == 1 ? (u << 6) | v : (u << 6) | (v << 3);
+        float buf[3 * kDim];
+        float* row = buf + kDim;  // row[t] for t in [-w, kDim + w)
+        for (int t = 0; t < kDim; ++t) row[t] = in[base + t * stride];
+        for (int t = 1; t <= w; ++t) {
+          row[-t] = side[0] ? side[0]->buffer().data()[base + (kDim - t) * stride] : fill[0];
+          row[kDim - 1 + t] = side[1] ? side[1]->buffer().data()[base + (t - 1) * stride] : fill[1];
+        }
+        for (int t = 0; t < kDim; ++t) {
+          const int m = base + t * stride;
+          if (!mask.isOn(openvdb::Index(m))) continue;
+          float sum = 0.f;
+          for (int q = t - w; q <= t + w; ++q) sum += row[q];
+          out[m] = sum * frac;
+        }
+      }
+    });
+    leaves.swapLeafBuffer(1);
+  };
+  for (int i = 0; i < iterations; ++i)
+    for (int round = 0; round < 4; ++round) {
+      pass(0);
+      pass(2);  // OpenVDB's order: x, z, y
+      pass(1);
+    }
+}
+
 namespace {
 
 using openvdb::FloatGrid;
@@ -255,27 +315,42 @@ FloatGrid::Ptr density_level_set(const ParticleFrame& frame, const ParticleFrame
   FloatGrid::Ptr sdf = c->deepCopy();
   openvdb::tree::LeafManager<FloatGrid::TreeType> leaf_manager(sdf->tree());
   leaf_manager.foreach([&](FloatLeaf& leaf, std::size_t) {
-    auto acc = c->getConstAccessor();
-    const float inv_2dx = float(0.5 / dx);
+    // The leaf with a one-voxel halo on its six faces (central differences need no edges or corners),
+    // each face from the neighbouring leaf, or the tile or background value where there is none: a
+    // voxel on a leaf's face (58 % of them) then reads like any other, with no accessor walk.
+    constexpr int kN = 10;
+    float pad[kN * kN * kN];
+    auto at = [](int x, int y, int z) { return (x * kN + y) * kN + z; };
     const FloatLeaf* src = c->tree().probeConstLeaf(leaf.origin());  // same topology as the copy
     const float* in = src->buffer().data();
-    for (openvdb::Index n = 0; n < FloatLeaf::SIZE; ++n) {
-      const int x = int(n >> 6), y = int((n >> 3) & 7), z = int(n & 7);
-      const float v = in[n];
-      float g[3];
-      if (x > 0 && x < 7 && y > 0 && y < 7 && z > 0 && z < 7) {  // neighbours in this leaf
-        g[0] = in[n + 64] - in[n - 64];
-        g[1] = in[n + 8] - in[n - 8];
-        g[2] = in[n + 1] - in[n - 1];
-      } else {
-        const openvdb::Coord ijk = leaf.offsetToGlobalCoord(n);
-        for (int d = 0; d < 3; ++d) {
-          openvdb::Coord a = ijk, b = ijk;
-          a[d] += 1;
-          b[d] -= 1;
-          g[d] = acc.getValue(a) - acc.getValue(b);
-        }
+    for (int x = 0; x < 8; ++x)
+      for (int y = 0; y < 8; ++y) std::copy(in + x * 64 + y * 8, in + x * 64 + y * 8 + 8, pad + at(x + 1, y + 1, 1));
+    auto acc = c->getConstAccessor();
+    for (int d = 0; d < 3; ++d)
+      for (int side = 0; side < 2; ++side) {
+        openvdb::Coord o = leaf.origin();
+        o[d] += side ? 8 : -8;
+        const FloatLeaf* nb = c->tree().probeConstLeaf(o);
+        const float fill = nb ? 0.f : acc.getValue(o);
+        const int layer = side ? 0 : 7;  // the neighbour's voxels next to this leaf
+        for (int u = 0; u < 8; ++u)
+          for (int v = 0; v < 8; ++v) {
+            int ijk[3];
+            ijk[d] = layer;
+            ijk[(d + 1) % 3] = u;
+            ijk[(d + 2) % 3] = v;
+            const float value = nb ? nb->buffer().data()[(ijk[0] << 6) | (ijk[1] << 3) | ijk[2]] : fill;
+            ijk[d] = side ? 9 : 0;
+            ijk[(d + 1) % 3] = u + 1;
+            ijk[(d + 2) % 3] = v + 1;
+            pad[at(ijk[0], ijk[1], ijk[2])] = value;
+          }
       }
+    const float inv_2dx = float(0.5 / dx);
+    for (openvdb::Index n = 0; n < FloatLeaf::SIZE; ++n) {
+      const int m = at(int(n >> 6) + 1, int((n >> 3) & 7) + 1, int(n & 7) + 1);
+      const float v = pad[m];
+      const float g[3] = {pad[m + kN * kN] - pad[m - kN * kN], pad[m + kN] - pad[m - kN], pad[m + 1] - pad[m - 1]};
       const float g2 = (g[0] * g[0] + g[1] * g[1] + g[2] * g[2]) * inv_2dx * inv_2dx;
       const float phi = g2 > 0 ? v / std::sqrt(g2) : (v < 0 ? -band_m : band_m);
       if (std::abs(phi) < band_m) {
@@ -854,8 +929,8 @@ SurfaceVolume build_surface(const ParticleFrame& frame, const LevelSetParams& pa
     if (params.blur_iterations > 0) {
       // A Gaussian blur of the distance band, droplet balls included, as a plain grid filter: one pass per
       // iteration, where LevelSetFilter's would renormalise and rebuild the band after every pass.
-      openvdb::tools::Filter<FloatGrid> blur(*impl->surface);
-      blur.gaussian(std::max(1, int(std::lround(params.blur_radius_m / params.voxel_size_m))), params.blur_iterations);
+      gaussian_blur(*impl->surface, std::max(1, int(std::lround(params.blur_radius_m / params.voxel_size_m))),
+                    params.blur_iterations);
     }
   } else if (frame.size() > 0) {
     FrameParticles particles(frame, params.radius_scale, grow_m, rmin_m);
