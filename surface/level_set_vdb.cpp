@@ -48,39 +48,48 @@ void gaussian_blur(openvdb::FloatGrid& grid, int w, int iterations) {
   openvdb::tree::LeafManager<FloatGrid::TreeType> leaves(grid.tree(), 1);
   const float frac = 1.f / float(2 * w + 1);
   const FloatGrid::TreeType& tree = grid.tree();
+  // Voxel (t, k) of a pass: t along the pass's axis, k = 8 a + b over the other two in leaf order.
+  auto voxel = [](int axis, int t, int k) {
+    const int a = k >> 3, b = k & 7;
+    return axis == 0 ? (t << 6) | k : axis == 1 ? (a << 6) | (t << 3) | b : (a << 6) | (b << 3) | t;
+  };
   auto pass = [&](int axis) {
-    const int stride = axis == 0 ? 64 : axis == 1 ? 8 : 1;
     leaves.foreach([&](FloatLeaf& leaf, std::size_t n) {
-      const float* in = leaf.buffer().data();
-      float* out = leaves.getBuffer(n, 1).data();
-      // The neighbours along the axis (their voxels next to this leaf), or the uniform value there.
-      const FloatLeaf* side[2];
-      float fill[2];
+      // planes[t + w] = the 64 values at coordinate t along the axis, t in [-w, 8 + w): this leaf's,
+      // then the neighbours' next to it, or the uniform value where there is no leaf.
+      float planes[(kDim + 2 * kDim) * kDim * kDim];
       auto acc = grid.getConstAccessor();
+      auto load = [&](const float* data, int t_from, int t, float fill) {
+        float* dst = planes + (t + w) * 64;
+        if (!data) {
+          std::fill(dst, dst + 64, fill);
+          return;
+        }
+        for (int k = 0; k < 64; ++k) dst[k] = data[voxel(axis, t_from, k)];
+      };
+      for (int t = 0; t < kDim; ++t) load(leaf.buffer().data(), t, t, 0.f);
       for (int k = 0; k < 2; ++k) {
         openvdb::Coord o = leaf.origin();
         o[axis] += k ? kDim : -kDim;
-        side[k] = tree.probeConstLeaf(o);
-        fill[k] = side[k] ? 0.f : acc.getValue(o);
+        const FloatLeaf* side = tree.probeConstLeaf(o);
+        const float* data = side ? side->buffer().data() : nullptr;
+        const float fill = side ? 0.f : acc.getValue(o);
+        for (int t = 1; t <= w; ++t) {
+          if (k == 0) load(data, kDim - t, -t, fill);
+          else load(data, t - 1, kDim - 1 + t, fill);
+        }
       }
       const auto& mask = leaf.getValueMask();
-      for (int line = 0; line < kDim * kDim; ++line) {
-        // The first voxel of the line: the other two coordinates from `line`.
-        const int u = line / kDim, v = line % kDim;
-        const int base = axis == 0 ? (u << 3) | v : axis == 1 ? (u << 6) | v : (u << 6) | (v << 3);
-        float buf[3 * kDim];
-        float* row = buf + kDim;  // row[t] for t in [-w, kDim + w)
-        for (int t = 0; t < kDim; ++t) row[t] = in[base + t * stride];
-        for (int t = 1; t <= w; ++t) {
-          row[-t] = side[0] ? side[0]->buffer().data()[base + (kDim - t) * stride] : fill[0];
-          row[kDim - 1 + t] = side[1] ? side[1]->buffer().data()[base + (t - 1) * stride] : fill[1];
+      float* out = leaves.getBuffer(n, 1).data();
+      for (int t = 0; t < kDim; ++t) {
+        float sum[64] = {};
+        for (int q = 0; q <= 2 * w; ++q) {
+          const float* plane = planes + (t + q) * 64;
+          for (int k = 0; k < 64; ++k) sum[k] += plane[k];  // the taps in OpenVDB's order, 64 lanes
         }
-        for (int t = 0; t < kDim; ++t) {
-          const int m = base + t * stride;
-          if (!mask.isOn(openvdb::Index(m))) continue;
-          float sum = 0.f;
-          for (int q = t - w; q <= t + w; ++q) sum += row[q];
-          out[m] = sum * frac;
+        for (int k = 0; k < 64; ++k) {
+          const int m = voxel(axis, t, k);
+          if (mask.isOn(openvdb::Index(m))) out[m] = sum[k] * frac;
         }
       }
     });
