@@ -32,7 +32,7 @@ void add_density_diffusion(const World<D>& w, const DensityDiffusion& diffusion,
   const std::ptrdiff_t n = std::ptrdiff_t(f.size());
   const bool fourtakas = diffusion.model == DensityDiffusion::Model::kFourtakas;
   const Real hydro = w.rest_density / (c0 * c0);  // rho^H_ji = hydro * g . (x_j - x_i)
-  const PairFactor* factor = w.fluid_grad_factor.data();
+  const FluidGradFactors factor = fluid_grad_factors(w);
   const NeighborLists& nb = w.fluid_neighbors;
 #pragma omp parallel for schedule(static)
   for (std::ptrdiff_t i = 0; i < n; ++i) {
@@ -54,7 +54,7 @@ void continuity_rate(const World<D>& w, const VecArray<D>& v, const DensityDiffu
   const FluidParticles<D>& f = w.fluid;
   const std::ptrdiff_t n = std::ptrdiff_t(f.size());
   rate->assign(f.size(), Real(0));
-  const PairFactor* factor = w.fluid_grad_factor.data();
+  const FluidGradFactors factor = fluid_grad_factors(w);
   const NeighborLists& nb = w.fluid_neighbors;
 #pragma omp parallel for schedule(static)
   for (std::ptrdiff_t i = 0; i < n; ++i) {

@@ -43,7 +43,7 @@ struct DensityScheme {
 };
 
 /// D_i of the model above, kg/(m^D s), added to *rate (one per fluid particle).
-/// Uses world.fluid_grad_factor of the last compute_density (positions and h unchanged since).
+/// Uses the fluid pair factors of the last density pass (fluid_grad_factors; positions and h unchanged since).
 /// c0 is the speed of sound, m/s.
 template <int D>
 void add_density_diffusion(const World<D>& world, const DensityDiffusion& diffusion, Real speed_of_sound,

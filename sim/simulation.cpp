@@ -379,7 +379,8 @@ MemoryUse Simulation<D>::memory_use() const {
   m.neighbor_lists = w.fluid_neighbors.heap_bytes() + w.boundary_neighbors.heap_bytes();
   m.candidate_lists = w.candidates.fluid.heap_bytes() + w.candidates.boundary.heap_bytes() +
                       heap_bytes(w.candidates.x_ref) + heap_bytes(w.candidates.h_ref);
-  m.pair_factors = heap_bytes(w.fluid_grad_factor) + heap_bytes(w.boundary_grad_factor) +
+  m.pair_factors = heap_bytes(w.fluid_grad_factor) + heap_bytes(w.fluid_own_factor) + heap_bytes(w.fluid_other_factor) +
+                   heap_bytes(w.boundary_grad_factor) +
                    heap_bytes(w.boundary_gradient) + heap_bytes(w.kernel_radius);
   m.search = w.fluid_grid.heap_bytes() + w.search.heap_bytes();
   m.solver = solver_->heap_bytes();
@@ -585,9 +586,11 @@ double estimate_heap_bytes(const Scene& scene, const std::string& solver, double
   per_fluid += listed * index + 2 * index;                     // exact lists, fluid and boundary
   per_fluid += candidates * listed * index + 2 * index + vec + real;  // candidates, their x and h
   per_fluid += listed * factor + vec + 4 * real;               // pair factors, boundary gradient, kernel constants
+  // VSLSPH's grad-h form stores the own-h and other-h factors, and the averaged one is their mean:
+  // one more array per entry than the others, Omega and the slope of the h update.
   const double grid = 5 * index + 2 * vec + 3 * real;          // per point: sort, cells, sorted x, h, max h
   per_fluid += grid;
-  if (solver == "vslsph") per_fluid += 2 * listed * factor + 3 * real;  // grad-h factors, Omega, slope
+  if (solver == "vslsph") per_fluid += listed * factor + 3 * real;
   else if (solver == "dfsph") per_fluid += listed * double(scene.dimension) * factor + 2 * vec + 4 * real + index;
   else if (solver == "iisph") per_fluid += 3 * vec + 4 * real;
   else if (solver == "pcisph") per_fluid += 3 * vec + real;

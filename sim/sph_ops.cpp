@@ -143,6 +143,7 @@ void compute_density(World<D>& w) {
   const Kernel<D>& kernel = w.kernel;
   const std::ptrdiff_t n = std::ptrdiff_t(f.size());
   resize_with_slack(w.fluid_grad_factor, w.fluid_neighbors.total());
+  w.fluid_factors_derived = false;
   resize_with_slack(w.boundary_grad_factor, w.boundary_neighbors.total());
   w.boundary_gradient.resize(f.size());
   PairFactor* const fluid_factor = w.fluid_grad_factor.data();

@@ -77,7 +77,7 @@ const Vec<D>& boundary_volume_gradient(const World<D>& world, std::size_t i) {
 template <int D>
 Vec<D> fluid_pair_gradient(const World<D>& world, std::size_t i, const Index* it) {
   const std::size_t e = std::size_t(it - world.fluid_neighbors.index.data());
-  return world.fluid_grad_factor[e] * (world.fluid.x[i] - world.fluid.x[*it]);
+  return fluid_grad_factors(world)[e] * (world.fluid.x[i] - world.fluid.x[*it]);
 }
 template <int D>
 Vec<D> boundary_pair_gradient(const World<D>& world, std::size_t i, const Index* it) {

@@ -28,6 +28,20 @@ using PairFactor = float;
 template <int D>
 using PairVec = Eigen::Matrix<PairFactor, D, 1>;
 
+/// The averaged kernel gradient factor (Eq. 17) of each fluid pair entry,
+/// 1/m^(D+2): World::fluid_grad_factor's, or the mean of the grad-h form's
+/// own-h and other-h factors. The mean of a pair's two entries is the same
+/// value bit for bit (own_ji is other_ij), so pair forces built on it stay
+/// exactly opposite; with h_i = h_j it is the own factor exactly.
+struct FluidGradFactors {
+  const PairFactor* stored = nullptr;  ///< fluid_grad_factor, or null when derived
+  const PairFactor* own = nullptr;
+  const PairFactor* other = nullptr;
+  Real operator[](std::size_t e) const {
+    return stored ? Real(stored[e]) : Real(0.5) * (Real(own[e]) + Real(other[e]));
+  }
+};
+
 /// A non-pressure force named by the scene (viscosity, surface tension, ...).
 /// Only effects the scene names exist: absent effects cost nothing.
 template <int D>
@@ -72,7 +86,19 @@ struct World {
   /// fluid_neighbors.index (boundary_neighbors.index): gradW_ij = F (x_i - x_j).
   /// compute_density fills them for the current positions and h, so that the
   /// force loops of a step need neither a square root nor a kernel evaluation.
+  /// Read the fluid ones through fluid_grad_factors(world): after
+  /// compute_gather_density (the grad-h form) fluid_grad_factor is not stored.
   std::vector<PairFactor> fluid_grad_factor, boundary_grad_factor;
+  /// The grad-h form's factors (dW(r_ij, h_i)/dr) / r and (dW(r_ij, h_j)/dr) / r
+  /// per entry of fluid_neighbors.index, filled by compute_gather_density. The
+  /// averaged factor of Eq. 17 is their mean, so it is derived from them
+  /// (FluidGradFactors) instead of stored: a tenth of a VSLSPH particle's bytes
+  /// (issue 14). Empty unless that form runs.
+  std::vector<PairFactor> fluid_own_factor, fluid_other_factor;
+  /// True when the fluid factors of the step are fluid_own_factor's and
+  /// fluid_other_factor's mean (compute_gather_density ran last), false when
+  /// fluid_grad_factor holds them (compute_density ran last).
+  bool fluid_factors_derived = false;
   /// sum_b V_b gradW_ib per fluid particle (1/m), the Akinci boundary gradient
   /// (Akinci et al. 2012) that every pressure solver reads through
   /// boundary_volume_gradient: compute_density fills it once per step, for the
@@ -131,5 +157,12 @@ struct World {
 
   Real spacing() const { return 2 * particle_radius; }
 };
+
+/// The fluid pair factors of the last density pass (see FluidGradFactors).
+template <int D>
+FluidGradFactors fluid_grad_factors(const World<D>& w) {
+  if (w.fluid_factors_derived) return {nullptr, w.fluid_own_factor.data(), w.fluid_other_factor.data()};
+  return {w.fluid_grad_factor.data(), nullptr, nullptr};
+}
 
 }  // namespace vslsph

@@ -37,7 +37,7 @@ void compute_akinci_normals(const World<D>& w, VecArray<D>* normals) {
   const std::ptrdiff_t n = std::ptrdiff_t(f.size());
   normals->resize(f.size());
   Vec<D>* out = normals->data();
-  const PairFactor* factor = w.fluid_grad_factor.data();
+  const FluidGradFactors factor = fluid_grad_factors(w);
 #pragma omp parallel for schedule(static)
   for (std::ptrdiff_t i = 0; i < n; ++i) {
     Vec<D> sum = Vec<D>::Zero();

@@ -15,7 +15,7 @@ void ViscosityStandard<D>::add_acceleration(World<D>& w) {
   const Real eps = Real(0.01) * w.spacing() * w.spacing();
   const Real c = Real(2 * (D + 2));
   const std::ptrdiff_t n = std::ptrdiff_t(f.size());
-  const PairFactor* fluid_factor = w.fluid_grad_factor.data();
+  const FluidGradFactors fluid_factor = fluid_grad_factors(w);
   const PairFactor* boundary_factor = w.boundary_grad_factor.data();
 #pragma omp parallel for schedule(static)
   for (std::ptrdiff_t i = 0; i < n; ++i) {

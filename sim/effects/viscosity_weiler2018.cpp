@@ -67,6 +67,7 @@ void ViscosityWeiler2018<D>::add_acceleration(World<D>& w) {
   resize_with_slack(boundary_coef_, nu_boundary_ > 0 ? w.boundary_neighbors.total() : 0);
   for (VecArray<D>* v : {&rhs_, &dv_, &r_, &z_, &p_, &q_, &inv_diag_}) v->resize(n);
   const std::ptrdiff_t sn = std::ptrdiff_t(n);
+  const FluidGradFactors factor = fluid_grad_factors(w);
 #pragma omp parallel for schedule(static)
   for (std::ptrdiff_t i = 0; i < sn; ++i) {
     const Vec<D> xi = f.x[i];
@@ -75,7 +76,7 @@ void ViscosityWeiler2018<D>::add_acceleration(World<D>& w) {
       const Index j = w.fluid_neighbors.index[e];
       const Vec<D> xij = xi - f.x[j];
       const Real rho_ij = Real(0.5) * (f.rho[i] + f.rho[j]);
-      fluid_coef_[e] = c * nu_ * (f.mass[j] / rho_ij) * w.fluid_grad_factor[e] / (xij.squaredNorm() + eps);
+      fluid_coef_[e] = c * nu_ * (f.mass[j] / rho_ij) * factor[e] / (xij.squaredNorm() + eps);
       diag += fluid_coef_[e] * xij.cwiseProduct(xij);
     }
     if (nu_boundary_ > 0)

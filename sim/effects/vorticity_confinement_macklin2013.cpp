@@ -19,13 +19,14 @@ void compute_vorticity(const World<D>& w, std::vector<Vec<3>>* omega) {
   const FluidParticles<D>& f = w.fluid;
   const std::ptrdiff_t n = std::ptrdiff_t(f.size());
   omega->resize(f.size());
+  const FluidGradFactors factor = fluid_grad_factors(w);
 #pragma omp parallel for schedule(static)
   for (std::ptrdiff_t i = 0; i < n; ++i) {
     Vec<3> sum = Vec<3>::Zero();
     for (Index e = w.fluid_neighbors.offset[i]; e < w.fluid_neighbors.offset[i + 1]; ++e) {
       const Index j = w.fluid_neighbors.index[e];
       // gradW_ij = F_ij x_ij.
-      const Vec<3> grad = lift<D>((w.fluid_grad_factor[e]) * (f.x[i] - f.x[j]));
+      const Vec<3> grad = lift<D>(factor[e] * (f.x[i] - f.x[j]));
       sum += f.mass[j] * lift<D>(f.v[i] - f.v[j]).cross(grad);
     }
     (*omega)[i] = sum / f.rho[i];
@@ -40,12 +41,13 @@ void VorticityConfinementMacklin2013<D>::add_acceleration(World<D>& w) {
   magnitude_.resize(f.size());
 #pragma omp parallel for schedule(static)
   for (std::ptrdiff_t i = 0; i < n; ++i) magnitude_[i] = omega_[i].norm();
+  const FluidGradFactors factor = fluid_grad_factors(w);
 #pragma omp parallel for schedule(static)
   for (std::ptrdiff_t i = 0; i < n; ++i) {
     Vec<D> eta = Vec<D>::Zero();
     for (Index e = w.fluid_neighbors.offset[i]; e < w.fluid_neighbors.offset[i + 1]; ++e) {
       const Index j = w.fluid_neighbors.index[e];
-      eta += (f.mass[j] * (magnitude_[j] - magnitude_[i]) * w.fluid_grad_factor[e]) * (f.x[i] - f.x[j]);
+      eta += (f.mass[j] * (magnitude_[j] - magnitude_[i]) * factor[e]) * (f.x[i] - f.x[j]);
     }
     eta /= f.rho[i];
     const Real norm = eta.norm();

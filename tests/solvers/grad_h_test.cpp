@@ -61,8 +61,8 @@ void check_reverse_entries_agree() {
       Index back = lists.offset[j];
       while (back < lists.offset[j + 1] && lists.index[back] != Index(i)) ++back;
       ASSERT_LT(back, lists.offset[j + 1]) << "the lists are not symmetric at (" << i << ", " << j << ")";
-      ASSERT_EQ(terms.other_factor[e], terms.own_factor[back]) << "entry (" << i << ", " << j << ")";
-      ASSERT_EQ(w.fluid_grad_factor[e], w.fluid_grad_factor[back]) << "entry (" << i << ", " << j << ")";
+      ASSERT_EQ(w.fluid_other_factor[e], w.fluid_own_factor[back]) << "entry (" << i << ", " << j << ")";
+      ASSERT_EQ(fluid_grad_factors(w)[e], fluid_grad_factors(w)[back]) << "entry (" << i << ", " << j << ")";
       ++pairs;
     }
   }
@@ -85,8 +85,37 @@ TEST(GradH, GatherDensityEqualsAveragedAtUniformH) {
   terms.dh_drho.assign(w.fluid.size(), 0);
   compute_gather_density(w, &terms);
   for (std::size_t i = 0; i < w.fluid.size(); ++i) ASSERT_DOUBLE_EQ(w.fluid.rho[i], averaged[i]) << i;
-  for (std::size_t e = 0; e < factor.size(); ++e) ASSERT_DOUBLE_EQ(w.fluid_grad_factor[e], factor[e]) << e;
+  // Derived from the own-h and other-h factors now (fluid_grad_factors): the same values at uniform h.
+  ASSERT_TRUE(w.fluid_factors_derived);
+  for (std::size_t e = 0; e < factor.size(); ++e) ASSERT_DOUBLE_EQ(fluid_grad_factors(w)[e], factor[e]) << e;
   for (Real o : terms.omega) ASSERT_EQ(o, 1);
+}
+
+// The grad-h pass stores the own-h and other-h factors only; the averaged one
+// that the effects read (Eq. 17) is their mean, not a third array (issue 14),
+// and it is the kernel's pair derivative to float precision. A later averaged
+// pass (compute_density) stores it again and is what fluid_grad_factors reads.
+TEST(GradH, AveragedFactorIsDerivedNotStored) {
+  World<3> w = test::random_cloud<3>(600, 0.15, 0.01, 0.8, 1.4);
+  update_neighbors(w);
+  GradHTerms terms;
+  terms.dh_drho.assign(w.fluid.size(), 0);
+  compute_gather_density(w, &terms);
+  EXPECT_TRUE(w.fluid_grad_factor.empty()) << "the averaged factors are stored beside the own-h and other-h ones";
+  const NeighborLists& lists = w.fluid_neighbors;
+  std::size_t differing_h = 0;
+  for (std::size_t i = 0; i < w.fluid.size(); ++i)
+    for (Index e = lists.offset[i]; e < lists.offset[i + 1]; ++e) {
+      const Index j = lists.index[e];
+      const Real r = (w.fluid.x[i] - w.fluid.x[j]).norm();
+      const Real expected = w.kernel.pair_derivative(r, w.fluid.h[i], w.fluid.h[j]) / r;
+      ASSERT_NEAR(fluid_grad_factors(w)[e], expected, 1e-6 * std::abs(expected) + 1e-12) << "entry " << e;
+      differing_h += w.fluid.h[i] != w.fluid.h[j];
+    }
+  EXPECT_GT(differing_h, 1000u) << "too few pairs with two different h: the mean is not exercised";
+  compute_density(w);
+  EXPECT_FALSE(w.fluid_factors_derived);
+  for (std::size_t e = 0; e < lists.total(); ++e) ASSERT_EQ(fluid_grad_factors(w)[e], Real(w.fluid_grad_factor[e]));
 }
 
 // Total energy of a 2D world per metre of depth, J/m: kinetic + gravity + the

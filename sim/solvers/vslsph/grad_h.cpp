@@ -30,15 +30,16 @@ inline PairTerms pair_terms(const Kernel<D>& kernel, Real r, const typename Kern
 }
 
 // Particle i's sums over its fluid list entries [begin, end) for the kernel
-// kind K: sum m_j W(r, h_i) and sum m_j (D W + r dW/dr), and each entry's three
-// factors as pair_terms gives them. This pass is most of a VSLSPH step's
+// kind K: sum m_j W(r, h_i) and sum m_j (D W + r dW/dr), and each entry's own-h
+// and other-h factors as pair_terms gives them (their mean is the averaged one,
+// World::fluid_grad_factors). This pass is most of a VSLSPH step's
 // arithmetic; it runs eight entries at a time where it can (sim/simd.h), with
 // the same operations as one at a time, so own_ji == other_ij bit for bit.
 // radius is read as an array of Reals: KernelRadius is four of them.
 template <int D, KernelKind K>
 std::array<Real, 2> fluid_pair_sums(const Real* x, const Real* mass, const Real* radius, const Index* index,
                                     Index begin, Index end, const Vec<D>& xi, const KernelRadius& ci,
-                                    PairFactor* own, PairFactor* other, PairFactor* averaged) {
+                                    PairFactor* own, PairFactor* other) {
   static_assert(sizeof(KernelRadius) == 4 * sizeof(Real), "fluid_pair_sums reads KernelRadius as 4 Reals");
   return simd::sum_entries<2>(begin, end, [&](Index e, auto& sums) {
     using R = std::decay_t<decltype(sums[0])>;
@@ -50,13 +51,11 @@ std::array<Real, 2> fluid_pair_sums(const Real* x, const Real* mass, const Real*
     const auto same_h = gather<4, 0>(radius, j) == R(ci.h);
     const R dwj_own = gather<4, 3>(radius, j) * Kernel<D>::template shape_slope<K>(r * gather<4, 1>(radius, j));
     const R dwj = simd::select(same_h, dwi, dwj_own);
-    const R mean = R(Real(0.5)) * (dwi + dwj);
     const R m = gather(mass, j);
     sums[0] += m * wi;
     sums[1] += m * (R(Real(D)) * wi + r * dwi);
     simd::store(own + e, dwi * inv_r);
     simd::store(other + e, dwj * inv_r);
-    simd::store(averaged + e, simd::select(same_h, dwi, mean) * inv_r);
   });
 }
 
@@ -70,18 +69,17 @@ void compute_gather_density(World<D>& w, GradHTerms* t) {
   const std::ptrdiff_t n = std::ptrdiff_t(f.size());
   const std::size_t pairs = w.fluid_neighbors.total();
   const std::size_t wall_pairs = w.boundary_neighbors.total();
-  resize_with_slack(w.fluid_grad_factor, pairs);
   resize_with_slack(w.boundary_grad_factor, wall_pairs);
-  resize_with_slack(t->own_factor, pairs);
-  resize_with_slack(t->other_factor, pairs);
+  resize_with_slack(w.fluid_own_factor, pairs);
+  resize_with_slack(w.fluid_other_factor, pairs);
+  w.fluid_factors_derived = true;
   resize_with_slack(t->boundary_factor, wall_pairs);
   t->omega.resize(f.size());
   w.boundary_gradient.resize(f.size());
   const std::vector<KernelRadius>& radius = update_kernel_radius(w);
-  PairFactor* const averaged = w.fluid_grad_factor.data();
   PairFactor* const averaged_wall = w.boundary_grad_factor.data();
-  PairFactor* const own = t->own_factor.data();
-  PairFactor* const other = t->other_factor.data();
+  PairFactor* const own = w.fluid_own_factor.data();
+  PairFactor* const other = w.fluid_other_factor.data();
   PairFactor* const own_wall = t->boundary_factor.data();
   const Real* const x = f.x.data()->data();  // D coordinates per particle, contiguous
   const Index* const index = w.fluid_neighbors.index.data();
@@ -98,9 +96,9 @@ void compute_gather_density(World<D>& w, GradHTerms* t) {
     const std::array<Real, 2> sums =
         kernel.kind() == KernelKind::kCubicSpline
             ? fluid_pair_sums<D, KernelKind::kCubicSpline>(x, f.mass.data(), radius_reals, index, begin, end, xi,
-                                                           ci, own, other, averaged)
+                                                           ci, own, other)
             : fluid_pair_sums<D, KernelKind::kWendlandC2>(x, f.mass.data(), radius_reals, index, begin, end, xi,
-                                                          ci, own, other, averaged);
+                                                          ci, own, other);
     rho += sums[0];
     drho_dh -= sums[1];
     Real wall = 0, dwall_dh = 0;
@@ -128,8 +126,8 @@ void add_grad_h_pressure_acceleration(World<D>& w, GradHTerms* terms) {
   GradHTerms& t = *terms;
   FluidParticles<D>& f = w.fluid;
   const std::ptrdiff_t n = std::ptrdiff_t(f.size());
-  const PairFactor* own = t.own_factor.data();
-  const PairFactor* other = t.other_factor.data();
+  const PairFactor* own = w.fluid_own_factor.data();
+  const PairFactor* other = w.fluid_other_factor.data();
   const PairFactor* own_wall = t.boundary_factor.data();
   std::vector<Real>& coefficient = t.coefficient;
   coefficient.resize(f.size());
@@ -160,7 +158,7 @@ template <int D>
 void predict_gather_density(const World<D>& w, const GradHTerms& t, Real dt, Real* rho_h) {
   const FluidParticles<D>& f = w.fluid;
   const std::ptrdiff_t n = std::ptrdiff_t(f.size());
-  const PairFactor* own = t.own_factor.data();
+  const PairFactor* own = w.fluid_own_factor.data();
   const PairFactor* own_wall = t.boundary_factor.data();
 #pragma omp parallel for schedule(static)
   for (std::ptrdiff_t i = 0; i < n; ++i) {

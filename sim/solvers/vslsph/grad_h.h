@@ -37,14 +37,13 @@ namespace vslsph {
 struct GradHTerms {
   std::vector<Real> dh_drho;        ///< slope of the h update per fluid particle, m^(D+1)/kg (0 if clamped)
   std::vector<Real> omega;          ///< Omega_i, dimensionless
-  std::vector<PairFactor> own_factor;     ///< per fluid pair entry: (dW(r, h_i)/dr) / r, 1/m^(D+2)
-  std::vector<PairFactor> other_factor;   ///< per fluid pair entry: (dW(r, h_j)/dr) / r
+  // The fluid pairs' own-h and other-h factors are World::fluid_own_factor and fluid_other_factor.
   std::vector<PairFactor> boundary_factor;  ///< per boundary pair entry: (dW(r, h_i)/dr) / r
   std::vector<Real> coefficient;    ///< P_i / (Omega_i rho_i^2) of the force pass, m^(D+2)/(kg s^2)
 
   std::size_t heap_bytes() const {
-    return vslsph::heap_bytes(dh_drho) + vslsph::heap_bytes(omega) + vslsph::heap_bytes(own_factor) +
-           vslsph::heap_bytes(other_factor) + vslsph::heap_bytes(boundary_factor) + vslsph::heap_bytes(coefficient);
+    return vslsph::heap_bytes(dh_drho) + vslsph::heap_bytes(omega) + vslsph::heap_bytes(boundary_factor) +
+           vslsph::heap_bytes(coefficient);
   }
 };
 
@@ -52,10 +51,12 @@ struct GradHTerms {
 inline constexpr Real kMinOmega = Real(0.2);
 
 /// Gathers rho_i with each particle's own h into world.fluid.rho and fills
-/// terms->omega and the factors. Also fills world.fluid_grad_factor,
-/// world.boundary_grad_factor and world.boundary_gradient with the averaged-kernel
-/// values of Eq. 17, as compute_density does, which the effects (viscosity,
-/// surface tension) read: one pass instead of two.
+/// terms->omega, world.fluid_own_factor, world.fluid_other_factor and
+/// terms->boundary_factor. Also fills world.boundary_grad_factor and
+/// world.boundary_gradient with the averaged-kernel values of Eq. 17, as
+/// compute_density does, and marks the fluid pairs' averaged factors derived
+/// (fluid_grad_factors), which the effects (viscosity, surface tension) read:
+/// one pass instead of two.
 /// terms->dh_drho must be sized to the fluid.
 template <int D>
 void compute_gather_density(World<D>& world, GradHTerms* terms);
