@@ -586,10 +586,10 @@ double estimate_heap_bytes(const Scene& scene, const std::string& solver, double
   per_fluid += listed * index + 2 * index;                     // exact lists, fluid and boundary
   per_fluid += candidates * listed * index + 2 * index + vec + real;  // candidates, their x and h
   per_fluid += listed * factor + vec + 4 * real;               // pair factors, boundary gradient, kernel constants
-  // VSLSPH's grad-h form stores the own-h and other-h factors, and the averaged one is their mean:
-  // one more array per entry than the others, Omega and the slope of the h update.
   const double grid = 5 * index + 2 * vec + 3 * real;          // per point: sort, cells, sorted x, h, max h
   per_fluid += grid;
+  // VSLSPH's grad-h form (its default) stores the own-h and other-h factors, whose mean is the averaged
+  // one: one array per entry more than the others; Omega, the slope of the h update, the force coefficient.
   if (solver == "vslsph") per_fluid += listed * factor + 3 * real;
   else if (solver == "dfsph") per_fluid += listed * double(scene.dimension) * factor + 2 * vec + 4 * real + index;
   else if (solver == "iisph") per_fluid += 3 * vec + 4 * real;

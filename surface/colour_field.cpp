@@ -33,12 +33,15 @@ inline float spline_shape_branchless(float q) {
   return q <= 0.5f ? inner : outer;
 }
 
-// w[k] = scale * shape(sqrt(ab + (z0 + k)^2) / h), k = 0..7: one row of a block
-// along z, whole (zero beyond the support). The same operations in the same
-// order on both paths, so the sums do not depend on the instruction set.
-inline void row_weights(float z0, float ab, float inv_h, float scale, float* w) {
+// w[k] = scale * shape(sqrt(ab + (z_k - pz)^2) / h), z_k = oz + k, k = 0..7: one
+// row of a block along z, whole (zero beyond the support). z_k is an integer,
+// exact in float, so z_k - pz rounds once, as in a loop over k. The same
+// operations in the same order on both paths, so the sums do not depend on
+// the instruction set.
+inline void row_weights(float oz, float pz, float ab, float inv_h, float scale, float* w) {
 #if defined(__AVX__)
-  const __m256 e = _mm256_add_ps(_mm256_set1_ps(z0), _mm256_setr_ps(0.f, 1.f, 2.f, 3.f, 4.f, 5.f, 6.f, 7.f));
+  const __m256 z = _mm256_add_ps(_mm256_set1_ps(oz), _mm256_setr_ps(0.f, 1.f, 2.f, 3.f, 4.f, 5.f, 6.f, 7.f));
+  const __m256 e = _mm256_sub_ps(z, _mm256_set1_ps(pz));
   const __m256 one = _mm256_set1_ps(1.f);
   const __m256 r = _mm256_sqrt_ps(_mm256_add_ps(_mm256_set1_ps(ab), _mm256_mul_ps(e, e)));
   const __m256 q = _mm256_min_ps(_mm256_mul_ps(r, _mm256_set1_ps(inv_h)), one);
@@ -50,7 +53,7 @@ inline void row_weights(float z0, float ab, float inv_h, float scale, float* w) 
   _mm256_storeu_ps(w, _mm256_mul_ps(_mm256_set1_ps(scale), shape));
 #else
   for (int k = 0; k < 8; ++k) {
-    const float e = z0 + float(k);
+    const float e = (oz + float(k)) - pz;
     w[k] = scale * spline_shape_branchless(std::sqrt(ab + e * e) * inv_h);
   }
 #endif
@@ -205,15 +208,16 @@ void ColourField::evaluate(const std::array<int, 3>& o, float* c, float* cv, int
           const float inv_h = 1.f / p.h, h2 = p.h * p.h;
           // Every row is the block's 8 voxels along z, computed whole (row_weights: one vector of 8
           // lanes), where a row cut to the support (1-8 voxels) ran scalar. A voxel beyond the support
-          // gets shape(1) = 0 exactly, so the sums are those of the cut rows.
-          const float z0 = float(o[2]) - p.x[2];
+          // gets shape(1), which is 0 exactly; one that the cut's rounding left out, at q just under 1,
+          // now adds about 1e-21.
+          const float oz = float(o[2]);
           for (int i = lo[0]; i <= hi[0]; ++i) {
             const float a = float(i) - p.x[0];
             for (int j = lo[1]; j <= hi[1]; ++j) {
               const float b = float(j) - p.x[1], ab = a * a + b * b;
               if (ab >= h2) continue;
               float w[kBlock];
-              row_weights(z0, ab, inv_h, p.scale, w);
+              row_weights(oz, p.x[2], ab, inv_h, p.scale, w);
               float* crow = c + (((i - o[0]) << 6) | ((j - o[1]) << 3));
               for (int k = 0; k < kBlock; ++k) crow[k] += w[k];
               if (!cv || floor_mod(i, cv_stride) != 0 || floor_mod(j, cv_stride) != 0) continue;

@@ -40,6 +40,8 @@ void gaussian_blur(openvdb::FloatGrid& grid, int w, int iterations) {
   using FloatGrid = openvdb::FloatGrid;
   using FloatLeaf = FloatGrid::TreeType::LeafNodeType;
   constexpr int kDim = int(FloatLeaf::DIM);
+  if (iterations <= 0) return;  // OpenVDB's guards
+  w = std::max(1, w);
   if (w > kDim) {
     openvdb::tools::Filter<FloatGrid> blur(grid);
     blur.gaussian(w, iterations);

@@ -1,6 +1,7 @@
 #include "sim/solvers/vslsph/vslsph.h"
 
 #include <algorithm>
+#include <cassert>
 #include <cmath>
 #include <istream>
 #include <limits>
@@ -33,6 +34,7 @@ void add_eq17_pressure_acceleration(World<D>& w) {
   const std::ptrdiff_t n = std::ptrdiff_t(f.size());
   std::vector<Real>& volume = w.scratch;
   volume.resize(f.size());
+  assert(!w.fluid_factors_derived && "after compute_density only: read fluid_grad_factors otherwise");
   const PairFactor* fluid_factor = w.fluid_grad_factor.data();
 #pragma omp parallel for schedule(static)
   for (std::ptrdiff_t i = 0; i < n; ++i) volume[i] = f.mass[i] / f.rho[i];
@@ -135,6 +137,7 @@ void Vslsph<D>::predict_density(World<D>& w, Real dt) {
   const std::ptrdiff_t n = std::ptrdiff_t(f.size());
   Real* rho_h = f.carried_values(f.carry(kPredictedDensity, kNoValue)).data();
   // Positions have not moved since compute_density: its gradient factors hold.
+  assert(!w.fluid_factors_derived && "after compute_density only: read fluid_grad_factors otherwise");
   const PairFactor* fluid_factor = w.fluid_grad_factor.data();
 #pragma omp parallel for schedule(static)
   for (std::ptrdiff_t i = 0; i < n; ++i) {

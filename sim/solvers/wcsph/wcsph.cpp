@@ -1,6 +1,7 @@
 #include "sim/solvers/wcsph/wcsph.h"
 
 #include <algorithm>
+#include <cassert>
 #include <cmath>
 #include <stdexcept>
 
@@ -200,6 +201,7 @@ void add_pressure_acceleration(World<D>& w, const std::vector<Real>* boundary_te
 #pragma omp parallel for schedule(static)
   for (std::ptrdiff_t i = 0; i < n; ++i) dp[i] = f.p[i] / (f.rho[i] * f.rho[i]);
   // Kernel gradients come from the factors compute_density cached for this step.
+  assert(!w.fluid_factors_derived && "after compute_density only: read fluid_grad_factors otherwise");
   const PairFactor* fluid_factor = w.fluid_grad_factor.data();
 #pragma omp parallel for schedule(static)
   for (std::ptrdiff_t i = 0; i < n; ++i) {
