@@ -9,7 +9,9 @@
 #include "render/frame_files.h"
 #include "render/output_settings.h"
 #include "render/preview/preview_stage.h"
+#include "render/render_settings.h"
 #include "render/render_stage.h"
+#include "render/world_builder.h"
 #include "sim/json_reader.h"
 #include "sim/run.h"
 #include "sim/scene.h"
@@ -21,7 +23,10 @@ namespace {
 
 /// Runs the surface stage (with meshes) on every frame whose mesh is missing
 /// or older than its particle frame; returns the number of frames surfaced.
-int surface_stale_frames(const Scene& scene, const std::string& out, int first, int last, Progress* progress) {
+int surface_stale_frames(const Scene& scene, const std::string& out, int first, int last, int width, int height,
+                         Progress* progress) {
+  // The meshes are the renderer's: cut off where it draws no wall (the liquid goes on into walls it draws).
+  const BoxCut mesh_cut = render::undrawn_domain_faces(scene, render::parse_render_settings(scene, width, height));
   int surfaced = 0;
   for (int f = first; f <= last;) {
     const auto stale = [&](int k) {
@@ -40,6 +45,7 @@ int surface_stale_frames(const Scene& scene, const std::string& out, int first, 
     opt.last_frame = g;
     opt.frames_given = true;
     opt.mesh = true;
+    opt.mesh_cut = mesh_cut;
     opt.force = true;  // these outputs are older than their particles (or missing)
     surfaced += run_surface_stage(scene, opt, progress).frames_written;
     f = g + 1;
@@ -107,7 +113,7 @@ Command add_run_command(CLI::App& app) {
                        ss.wall_s);
             std::vector<std::string> videos;
             if (o.render) {
-              const int surfaced = surface_stale_frames(scene, out, first, last, progress.get());
+              const int surfaced = surface_stale_frames(scene, out, first, last, a->width, a->height, progress.get());
               if (const int code = report_stop("run")) return code;
               fmt::print(stderr, "\n[run] surface: {} frames meshed\n", surfaced);
               render::RenderOptions ro;

@@ -2,6 +2,8 @@
 #include <fmt/format.h>
 
 #include "apps/cli.h"
+#include "render/render_settings.h"
+#include "render/world_builder.h"
 #include "sim/run.h"
 #include "sim/scene.h"
 #include "surface/surface_stage.h"
@@ -39,6 +41,9 @@ Command add_surface_command(CLI::App& app) {
             opt.voxel_size_m = a->voxel;
             opt.force = a->force;
             opt.mesh = a->mesh;
+            // The meshes are the renderer's (at the scene's image size): cut off where it draws no wall.
+            if (opt.mesh || parse_surface_params(scene).mesh)
+              opt.mesh_cut = render::undrawn_domain_faces(scene, render::parse_render_settings(scene));
             auto progress = make_console_progress();
             const SurfaceSummary s = run_surface_stage(scene, opt, progress.get());
             progress.reset();

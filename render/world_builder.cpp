@@ -1,5 +1,6 @@
 #include "render/world_builder.h"
 
+#include <array>
 #include <algorithm>
 #include <stdexcept>
 
@@ -88,6 +89,52 @@ ObstacleAssets load_obstacles(const Scene& scene, const RenderSettings& s) {
   return a;
 }
 
+namespace {
+
+// The cut-away style's side walls, -x, +x, -z, +z: drawn unless the camera is beyond the wall's outer side.
+std::array<bool, 4> cutaway_walls_drawn(const RenderSettings& s) {
+  const Vec3f& eye = s.camera.position;
+  const Vec3f lo = s.walls.lo, hi = s.walls.hi;
+  return {eye.x() >= lo.x(), eye.x() <= hi.x(), eye.z() >= lo.z(), eye.z() <= hi.z()};
+}
+
+}  // namespace
+
+BoxCut undrawn_domain_faces(const Scene& scene, const RenderSettings& s) {
+  BoxCut cut;
+  if (scene.dimension != 3 || !scene.domain_walls) return cut;  // no walls: the liquid is not carried into them
+  for (int a = 0; a < 3; ++a) {
+    cut.lo_m[a] = scene.domain.min[a];
+    cut.hi_m[a] = scene.domain.max[a];
+  }
+  constexpr int kMinX = 0, kMaxX = 1, kMaxY = 3, kMinZ = 4, kMaxZ = 5;  // -y (2): the floor slab, drawn with walls
+  const int side[4] = {kMinX, kMaxX, kMinZ, kMaxZ};
+  cut.faces[kMaxY] = true;  // no ceiling is drawn
+  switch (s.walls.style) {
+    case WallStyle::kNone:
+      cut.faces.fill(true);
+      break;
+    case WallStyle::kCutaway: {
+      const std::array<bool, 4> drawn = cutaway_walls_drawn(s);
+      for (int k = 0; k < 4; ++k) cut.faces[side[k]] = !drawn[k];
+      break;
+    }
+    case WallStyle::kGlass: {
+      // A pane has no thickness: the water reaches past it by several ray offsets (build_world's
+      // 2e-5 of the scene's size), so that a ray through the pane still enters the water, and a
+      // strip that thin does not show.
+      Vec3f lo = s.walls.lo.cwiseMin(s.camera.position), hi = s.walls.hi.cwiseMax(s.camera.position);
+      const double outset = 5 * 2e-5 * double((hi - lo).norm());
+      for (int f : side) {
+        cut.faces[f] = true;
+        cut.outset_m[f] = outset;
+      }
+      break;
+    }
+  }
+  return cut;
+}
+
 void add_walls(const RenderSettings& s, RenderWorld* w) {
   const WallsDesc& d = s.walls;
   if (d.style == WallStyle::kNone) return;
@@ -96,7 +143,6 @@ void add_walls(const RenderSettings& s, RenderWorld* w) {
   w->materials.push_back(d.floor);
   w->rays.add_mesh(make_box(Vec3f(lo.x() - t, lo.y() - t, lo.z() - t), Vec3f(hi.x() + t, lo.y(), hi.z() + t)),
                    int(w->materials.size()) - 1, false);
-  const Vec3f& eye = s.camera.position;
   if (d.style == WallStyle::kGlass) {
     w->materials.push_back(d.glass);
     const int glass = int(w->materials.size()) - 1;
@@ -111,13 +157,14 @@ void add_walls(const RenderSettings& s, RenderWorld* w) {
   w->materials.push_back(d.wall);
   const int wall = int(w->materials.size()) - 1;
   // A wall whose outer side faces the camera would hide the inside: leave it out.
-  if (eye.x() >= lo.x())
+  const std::array<bool, 4> drawn = cutaway_walls_drawn(s);
+  if (drawn[0])
     w->rays.add_mesh(make_box(Vec3f(lo.x() - t, lo.y(), lo.z() - t), Vec3f(lo.x(), hi.y(), hi.z() + t)), wall, false);
-  if (eye.x() <= hi.x())
+  if (drawn[1])
     w->rays.add_mesh(make_box(Vec3f(hi.x(), lo.y(), lo.z() - t), Vec3f(hi.x() + t, hi.y(), hi.z() + t)), wall, false);
-  if (eye.z() >= lo.z())
+  if (drawn[2])
     w->rays.add_mesh(make_box(Vec3f(lo.x(), lo.y(), lo.z() - t), Vec3f(hi.x(), hi.y(), lo.z())), wall, false);
-  if (eye.z() <= hi.z())
+  if (drawn[3])
     w->rays.add_mesh(make_box(Vec3f(lo.x(), lo.y(), hi.z()), Vec3f(hi.x(), hi.y(), hi.z() + t)), wall, false);
 }
 

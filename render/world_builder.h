@@ -8,6 +8,7 @@
 
 #include "render/integrator.h"
 #include "sim/scene.h"
+#include "surface/box_cut.h"
 
 namespace vslsph::render {
 
@@ -34,6 +35,13 @@ TriangleMesh to_render_mesh(const TriMesh& mesh);
 /// panes), each with its material appended to `materials` (render_settings.h,
 /// WallsDesc). The floor slab is drawn whenever walls are.
 void add_walls(const RenderSettings& s, RenderWorld* world);
+
+/// The domain faces drawn as nothing (render.walls): the top; with "cutaway"
+/// the side walls left out for the camera; with "glass" the panes' faces too
+/// (the water reaching a few ray offsets past them); with "none" all six. The
+/// surface stage cuts the renderer's meshes there (BoxCut), since it carries
+/// the liquid into the solids it rests on. Empty without domain walls.
+BoxCut undrawn_domain_faces(const Scene& scene, const RenderSettings& s);
 
 /// Builds and commits the world; `fluid` may be empty (no water in the frame).
 /// `spray`: sphere points (centre, radius in m) drawn with s.spray.

@@ -38,6 +38,7 @@
 
 #include "sim/io/particle_frame.h"
 #include "sim/mesh/mesh_desc.h"
+#include "surface/box_cut.h"
 #include "surface/spray_points.h"
 #include "surface/triangle_mesh.h"
 
@@ -159,8 +160,9 @@ class SurfaceVolume {
   /// surface: min > max.
   void interior_bounds(std::array<double, 3>* min_m, std::array<double, 3>* max_m) const;
   /// Isosurface (OpenVDB volumeToMesh), triangles wound counter-clockwise
-  /// seen from outside. adaptivity in [0, 1]; isovalue in metres.
-  TriangleMesh mesh(double adaptivity, double isovalue_m = 0) const;
+  /// seen from outside. adaptivity in [0, 1]; isovalue in metres. With `cut`,
+  /// the liquid beyond its faces is left out and closed at them (BoxCut).
+  TriangleMesh mesh(double adaptivity, double isovalue_m = 0, const BoxCut& cut = {}) const;
   /// Writes "surface" (and "vel") to a VDB file atomically, with metadata
   /// time_s, frame and the RasterStats counts, stored as `options` say.
   /// Throws std::runtime_error (also when Blosc is asked for and the OpenVDB

@@ -815,11 +815,70 @@ void SurfaceVolume::interior_bounds(std::array<double, 3>* lo, std::array<double
   }
 }
 
-TriangleMesh SurfaceVolume::mesh(double adaptivity, double isovalue_m) const {
+namespace {
+
+// max(phi, distance past the cut faces): the liquid ends at each cut face, and
+// its level set takes the face's distance there (the CSG intersection with the
+// half-spaces). Interior tiles within a band of a cut face, or past one, are
+// voxelised first, so that the cap lies on the face and not where a tile ends.
+FloatGrid::Ptr cut_at_faces(const FloatGrid& surface, const BoxCut& cut) {
+  FloatGrid::Ptr g = surface.deepCopy();
+  const float bg = g->background();
+  const openvdb::math::Transform& xform = g->transform();
+  const double dx = g->voxelSize()[0];
+  // Signed distance past the nearest cut face (negative inside the box), m.
+  auto past = [&](const openvdb::Vec3d& x) {
+    double d = -std::numeric_limits<double>::infinity();
+    for (int a = 0; a < 3; ++a) {
+      if (cut.faces[2 * a]) d = std::max(d, (cut.lo_m[a] - cut.outset_m[2 * a]) - x[a]);
+      if (cut.faces[2 * a + 1]) d = std::max(d, x[a] - (cut.hi_m[a] + cut.outset_m[2 * a + 1]));
+    }
+    return d;
+  };
+  // The largest `past` over an index box (past is convex: its largest value is at a corner).
+  auto reaches = [&](const openvdb::CoordBBox& b) {
+    double d = -std::numeric_limits<double>::infinity();
+    for (int c = 0; c < 8; ++c) {
+      const openvdb::Coord ijk((c & 1) ? b.max().x() : b.min().x(), (c & 2) ? b.max().y() : b.min().y(),
+                               (c & 4) ? b.max().z() : b.min().z());
+      d = std::max(d, past(xform.indexToWorld(ijk)));
+    }
+    return d > -double(bg) - dx;
+  };
+  std::vector<openvdb::Coord> touch;
+  for (auto it = g->tree().cbeginValueAll(); it; ++it) {
+    if (it.isVoxelValue() || !(*it < 0)) continue;
+    const openvdb::CoordBBox tile = it.getBoundingBox();
+    if (!reaches(tile)) continue;
+    for (int i = tile.min().x(); i <= tile.max().x(); i += 8)
+      for (int j = tile.min().y(); j <= tile.max().y(); j += 8)
+        for (int k = tile.min().z(); k <= tile.max().z(); k += 8) {
+          const openvdb::Coord o(i, j, k);
+          if (reaches(openvdb::CoordBBox(o, o.offsetBy(7)))) touch.push_back(o);
+        }
+  }
+  for (const openvdb::Coord& o : touch) g->tree().touchLeaf(o);
+  openvdb::tree::LeafManager<FloatGrid::TreeType> leaves(g->tree());
+  leaves.foreach([&](FloatLeaf& leaf, std::size_t) {
+    if (!reaches(leaf.getNodeBoundingBox())) return;
+    for (auto it = leaf.beginValueAll(); it; ++it) {
+      const double d = past(xform.indexToWorld(it.getCoord()));
+      const float v = std::min(std::max(*it, float(d)), bg);
+      it.setValue(v);
+      it.setValueOn(std::abs(v) < bg);
+    }
+  });
+  return g;
+}
+
+}  // namespace
+
+TriangleMesh SurfaceVolume::mesh(double adaptivity, double isovalue_m, const BoxCut& cut) const {
   std::vector<Vec3s> points;
   std::vector<openvdb::Vec3I> triangles;
   std::vector<openvdb::Vec4I> quads;
-  openvdb::tools::volumeToMesh(*impl_->surface, points, triangles, quads, isovalue_m, adaptivity);
+  const FloatGrid::Ptr grid = cut.any() ? cut_at_faces(*impl_->surface, cut) : impl_->surface;
+  openvdb::tools::volumeToMesh(*grid, points, triangles, quads, isovalue_m, adaptivity);
   TriangleMesh mesh;
   mesh.vertices.reserve(points.size());
   for (const Vec3s& p : points) mesh.vertices.push_back({p[0], p[1], p[2]});

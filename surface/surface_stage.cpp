@@ -85,7 +85,7 @@ SurfaceSummary run_surface_stage(const Scene& scene, const SurfaceOptions& opt, 
     }
     std::size_t triangles = 0;
     if (mesh) {
-      const TriangleMesh m = surface.mesh(params.mesh_adaptivity);
+      const TriangleMesh m = surface.mesh(params.mesh_adaptivity, 0, opt.mesh_cut);
       write_mesh_ply(ply, m);
       triangles = m.faces.size();
     }

@@ -26,6 +26,9 @@ struct SurfaceOptions {
   double voxel_size_m = 0;      ///< > 0 overrides surface.voxel_size
   bool mesh = false;            ///< also write meshes (in addition to surface.mesh)
   bool force = false;           ///< rewrite existing outputs
+  /// Where the meshes (for the renderer) are cut off: the domain faces it
+  /// draws as nothing (render::undrawn_domain_faces); none by default.
+  BoxCut mesh_cut;
 };
 
 struct SurfaceSummary {

@@ -6,6 +6,7 @@
 #include "render/image.h"
 #include "render/output_settings.h"
 #include "render/render_settings.h"
+#include "render/world_builder.h"
 #include "sim/json_reader.h"
 #include "sim/scene.h"
 
@@ -125,6 +126,34 @@ TEST(Image, SrgbAndToneCurve) {
   EXPECT_FLOAT_EQ(tone_curve(0.0f, ToneMap::kAces), 0.0f);
   EXPECT_LT(tone_curve(0.5f, ToneMap::kAces), tone_curve(1.0f, ToneMap::kAces));
   EXPECT_LE(tone_curve(100.0f, ToneMap::kAces), 1.0f);
+}
+
+// The faces the renderer draws nothing at, where the surface stage cuts its meshes: the top always; with
+// cut-away walls those left out for the camera; the glass panes' faces a little outside; all with "none";
+// none without domain walls. Face order -x, +x, -y, +y, -z, +z.
+TEST(RenderSettings, UndrawnDomainFacesFollowTheWallsAsDrawn) {
+  const std::string camera = R"("camera": {"position": [1.6, 1.0, 6.0], "look_at": [1.6, 0.5, 0.6]})";
+  const auto faces = [&](const std::string& walls, bool domain_walls = true) {
+    std::string text = scene_text(R"(, "render": {)" + camera + walls + "}");
+    if (!domain_walls) {
+      const std::string box = R"("max": [3.2, 2.0, 1.2]})";
+      text.replace(text.find(box), box.size(), R"("max": [3.2, 2.0, 1.2], "walls": false})");
+    }
+    const Scene scene = parse_scene(text, "s.json");
+    return undrawn_domain_faces(scene, parse_render_settings(scene));
+  };
+  const BoxCut cutaway = faces("");  // the camera in front of +z: that wall is left out
+  EXPECT_EQ(cutaway.faces, (std::array<bool, 6>{false, false, false, true, false, true}));
+  EXPECT_EQ(cutaway.outset_m, (std::array<double, 6>{}));
+  EXPECT_DOUBLE_EQ(cutaway.hi_m[2], 1.2);
+  const BoxCut glass = faces(R"(, "walls": {"style": "glass"})");
+  EXPECT_EQ(glass.faces, (std::array<bool, 6>{true, true, false, true, true, true}));
+  EXPECT_GT(glass.outset_m[0], 0);
+  EXPECT_LT(glass.outset_m[0], 0.01) << "the water past a pane must stay thin";
+  EXPECT_EQ(glass.outset_m[3], 0);
+  const BoxCut none = faces(R"(, "walls": {"style": "none"})");
+  EXPECT_EQ(none.faces, (std::array<bool, 6>{true, true, true, true, true, true}));
+  EXPECT_FALSE(faces("", false).any());
 }
 
 }  // namespace

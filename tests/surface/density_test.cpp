@@ -71,6 +71,38 @@ TEST(DensitySurface, RestingPoolIsFlatAndHoldsItsVolume) {
               (smean - top) / r, s.volume_m3() / fluid);
 }
 
+// BoxCut: a mesh cut at a face through the middle of a pool (interior tiles on
+// both sides of it) ends at the face, closed by a cap: half the volume, no
+// vertex past the face. Uncut, the same mesh goes on to the pool's end.
+TEST(DensitySurface, MeshCutAtABoxFaceEndsThereClosed) {
+  const float r = 0.01f;
+  const std::array<int, 3> n = {24, 12, 24};
+  const ParticleFrame f = test::lattice_block(n, r);
+  const double lx = 2 * r * n[0], ly = 2 * r * n[1], lz = 2 * r * n[2];
+  const SurfaceVolume d = build_surface(f, density_params(0.5 * r));
+  BoxCut cut;
+  cut.lo_m = {-1, -1, -1};
+  cut.hi_m = {0.5 * lx, 1, 1};
+  cut.faces[1] = true;  // +x
+  const TriangleMesh whole = d.mesh(0), part = d.mesh(0, 0, cut);
+  double x_max_whole = -1, x_max_part = -1;
+  for (const auto& v : whole.vertices) x_max_whole = std::max(x_max_whole, double(v[0]));
+  for (const auto& v : part.vertices) x_max_part = std::max(x_max_part, double(v[0]));
+  EXPECT_GT(x_max_whole, lx - r);
+  EXPECT_LT(x_max_part, 0.5 * lx + 0.01 * r) << "the cut mesh reaches past its face";
+  EXPECT_GT(x_max_part, 0.5 * lx - 0.01 * r) << "the cap is not on the face";
+  const double ratio = mesh_signed_volume(part) / mesh_signed_volume(whole);
+  std::printf("  cut at mid-length: volume %.4f of the whole\n", ratio);
+  EXPECT_NEAR(ratio, 0.5 * lx / (lx + 0.0), 0.01) << "the cut mesh is not closed, or not at the face";
+  // Beside a pane (outset_m), the cut lies that far outside its face.
+  cut.outset_m[1] = 0.002;
+  double x_max_outset = -1;
+  for (const auto& v : d.mesh(0, 0, cut).vertices) x_max_outset = std::max(x_max_outset, double(v[0]));
+  EXPECT_NEAR(x_max_outset, 0.5 * lx + 0.002, 0.01 * r);
+  (void)ly;
+  (void)lz;
+}
+
 // surface.filters apply to the density method too (they used to stop the stage: OpenVDB's filters refused
 // the colour field's grid, which had no level-set class). Mean-curvature flow keeps a flat pool flat.
 TEST(DensitySurface, FiltersRunOnTheColourField) {
