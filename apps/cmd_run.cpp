@@ -16,13 +16,15 @@
 #include "sim/run.h"
 #include "sim/scene.h"
 #include "surface/surface_stage.h"
+#include "surface/triangle_mesh.h"
 
 namespace vslsph::cli {
 
 namespace {
 
-/// Runs the surface stage (with meshes) on every frame whose mesh is missing
-/// or older than its particle frame; returns the number of frames surfaced.
+/// Runs the surface stage (with meshes) on every frame whose mesh is missing,
+/// older than its particle frame or cut for other walls or another camera
+/// (render::undrawn_domain_faces); returns the number of frames surfaced.
 int surface_stale_frames(const Scene& scene, const std::string& out, int first, int last, int width, int height,
                          Progress* progress) {
   // The meshes are the renderer's: cut off where it draws no wall (the liquid goes on into walls it draws).
@@ -30,8 +32,9 @@ int surface_stale_frames(const Scene& scene, const std::string& out, int first, 
   int surfaced = 0;
   for (int f = first; f <= last;) {
     const auto stale = [&](int k) {
-      return !render::output_up_to_date(frame_path(out + "/mesh", "mesh", k, "ply"),
-                                        {frame_path(out + "/particles", "particles", k, "vdb")});
+      const std::string mesh = frame_path(out + "/mesh", "mesh", k, "ply");
+      return !render::output_up_to_date(mesh, {frame_path(out + "/particles", "particles", k, "vdb")}) ||
+             read_ply_comment(mesh, "vslsph_cut") != mesh_cut.tag();  // cut for other walls or another camera
     };
     if (!stale(f)) {
       ++f;

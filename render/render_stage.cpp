@@ -59,6 +59,9 @@ RenderSummary render_frames(const Scene& scene, const RenderOptions& opt, Progre
   std::vector<std::string> static_inputs = {scene.file};
   for (const auto& o : scene.obstacles) static_inputs.push_back(o.mesh.path);
 
+  // The meshes' cut (surface stage) should be the one these walls and this camera ask for.
+  const std::string cut_tag = undrawn_domain_faces(scene, s).tag();
+  bool warned_cut = false;
   RenderSummary summary;
   const auto start = std::chrono::steady_clock::now();
   double frame_seconds = 0;  // of rendered frames, for the ETA
@@ -83,6 +86,14 @@ RenderSummary render_frames(const Scene& scene, const RenderOptions& opt, Progre
       continue;
     }
     const auto frame_start = std::chrono::steady_clock::now();
+    if (!warned_cut && read_ply_comment(mesh_path, "vslsph_cut") != cut_tag) {
+      warned_cut = true;
+      fmt::print(stderr,
+                 "warning: {} was cut off for other walls or another camera than this render's (walls, camera, "
+                 "image size): water may show outside the box or against a wall; rerun `vslsph surface {} --mesh "
+                 "--force` (or `vslsph run`)\n",
+                 mesh_path, scene.file);
+    }
     const TriangleMesh fluid = load_fluid_mesh(mesh_path);
     const auto world =
         build_world(s, fluid, obstacles, spray ? load_spray(spray_path, s.spray_radius_scale) : std::vector<Eigen::Vector4f>{});

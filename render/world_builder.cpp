@@ -113,6 +113,9 @@ BoxCut undrawn_domain_faces(const Scene& scene, const RenderSettings& s) {
   switch (s.walls.style) {
     case WallStyle::kNone:
       cut.faces.fill(true);
+      // Except the floor where the ground is drawn on it (at domain.min.y by default): the liquid
+      // goes on into it, as into a floor slab.
+      if (s.ground.enabled && s.ground.height_m > scene.domain.min[1] - 4 * scene.particle_radius) cut.faces[2] = false;
       break;
     case WallStyle::kCutaway: {
       const std::array<bool, 4> drawn = cutaway_walls_drawn(s);

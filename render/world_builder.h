@@ -38,7 +38,8 @@ void add_walls(const RenderSettings& s, RenderWorld* world);
 
 /// The domain faces drawn as nothing (render.walls): the top; with "cutaway"
 /// the side walls left out for the camera; with "glass" the panes' faces too
-/// (the water reaching a few ray offsets past them); with "none" all six. The
+/// (the water reaching a few ray offsets past them); with "none" all six but
+/// the floor where the ground is drawn on it. The
 /// surface stage cuts the renderer's meshes there (BoxCut), since it carries
 /// the liquid into the solids it rests on. Empty without domain walls.
 BoxCut undrawn_domain_faces(const Scene& scene, const RenderSettings& s);

@@ -2,6 +2,8 @@
 // Where the renderer's meshes end (SurfaceVolume::mesh, surface/level_set.h).
 
 #include <array>
+#include <cstdio>
+#include <string>
 
 namespace vslsph {
 
@@ -21,6 +23,24 @@ struct BoxCut {
     for (bool f : faces)
       if (f) return true;
     return false;
+  }
+  /// One line that tells two cuts apart ("none" when nothing is cut): the
+  /// surface stage writes it into each mesh's PLY header (comment vslsph_cut),
+  /// so that a mesh cut for other walls or another camera counts as stale.
+  std::string tag() const {
+    if (!any()) return "none";
+    std::string t;
+    for (int f = 0; f < 6; ++f) {
+      char buf[64];
+      std::snprintf(buf, sizeof buf, "%s%c%.6g", f ? " " : "", faces[f] ? '+' : '-', faces[f] ? outset_m[f] : 0.0);
+      t += buf;
+    }
+    for (int a = 0; a < 3; ++a) {
+      char buf[64];
+      std::snprintf(buf, sizeof buf, " %.6g:%.6g", lo_m[a], hi_m[a]);
+      t += buf;
+    }
+    return t;
   }
 };
 

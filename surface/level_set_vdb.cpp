@@ -846,7 +846,9 @@ FloatGrid::Ptr cut_at_faces(const FloatGrid& surface, const BoxCut& cut) {
     return d > -double(bg) - dx;
   };
   std::vector<openvdb::Coord> touch;
-  for (auto it = g->tree().cbeginValueAll(); it; ++it) {
+  auto tiles = g->tree().cbeginValueAll();
+  tiles.setMaxDepth(FloatGrid::TreeType::ValueAllCIter::LEAF_DEPTH - 1);  // the tiles, not the leaves' voxels
+  for (auto& it = tiles; it; ++it) {
     if (it.isVoxelValue() || !(*it < 0)) continue;
     const openvdb::CoordBBox tile = it.getBoundingBox();
     if (!reaches(tile)) continue;

@@ -10,6 +10,7 @@
 #include "sim/json_reader.h"
 #include "sim/run.h"
 #include "surface/level_set.h"
+#include "surface/triangle_mesh.h"
 
 namespace vslsph {
 namespace fs = std::filesystem;
@@ -59,7 +60,9 @@ SurfaceSummary run_surface_stage(const Scene& scene, const SurfaceOptions& opt, 
     const std::string vdb = frame_path(surf_dir, "surface", frame, "vdb");
     const std::string ply = frame_path(mesh_dir, "mesh", frame, "ply");
     const std::string spray_ply = frame_path(spray_dir, "spray", frame, "ply");
-    if (!opt.force && fs::exists(vdb) && (!mesh || fs::exists(ply)) && (!spray || fs::exists(spray_ply))) {
+    // A mesh cut for other walls or another camera (SurfaceOptions::mesh_cut) is not done.
+    const bool mesh_done = !mesh || (fs::exists(ply) && read_ply_comment(ply, "vslsph_cut") == opt.mesh_cut.tag());
+    if (!opt.force && fs::exists(vdb) && mesh_done && (!spray || fs::exists(spray_ply))) {
       ++summary.frames_skipped;
       continue;
     }
@@ -86,7 +89,7 @@ SurfaceSummary run_surface_stage(const Scene& scene, const SurfaceOptions& opt, 
     std::size_t triangles = 0;
     if (mesh) {
       const TriangleMesh m = surface.mesh(params.mesh_adaptivity, 0, opt.mesh_cut);
-      write_mesh_ply(ply, m);
+      write_mesh_ply(ply, m, {"vslsph_cut " + opt.mesh_cut.tag()});
       triangles = m.faces.size();
     }
     surface.write_vdb(vdb, frame, particles.time_s, params.vdb);

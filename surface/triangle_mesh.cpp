@@ -14,15 +14,18 @@ namespace vslsph {
 
 static_assert(sizeof(float) == 4 && sizeof(std::int32_t) == 4, "PLY float/int are 4 bytes");
 
-void write_mesh_ply(const std::string& path, const TriangleMesh& mesh) {
+void write_mesh_ply(const std::string& path, const TriangleMesh& mesh, const std::vector<std::string>& comments) {
+  for (const std::string& c : comments)
+    if (c.find('\n') != std::string::npos) throw std::invalid_argument(path + ": a PLY comment with a newline");
   if (!host_little_endian()) throw std::runtime_error(path + ": PLY writer supports little-endian hosts only");
   const std::int32_t nv = std::int32_t(mesh.vertices.size());
   for (const auto& f : mesh.faces)
     for (std::int32_t i : f)
       if (i < 0 || i >= nv) throw std::runtime_error(path + ": face index out of range (internal error)");
   write_file_atomically(path, [&](std::ostream& out) {
-    out << "ply\nformat binary_little_endian 1.0\ncomment vslsph fluid surface, metres, Y up\n"
-        << "element vertex " << mesh.vertices.size()
+    out << "ply\nformat binary_little_endian 1.0\ncomment vslsph fluid surface, metres, Y up\n";
+    for (const std::string& c : comments) out << "comment " << c << "\n";
+    out << "element vertex " << mesh.vertices.size()
         << "\nproperty float x\nproperty float y\nproperty float z\n"
         << "element face " << mesh.faces.size() << "\nproperty list uchar int vertex_indices\nend_header\n";
     out.write(reinterpret_cast<const char*>(mesh.vertices.data()),
@@ -47,6 +50,17 @@ TriangleMesh read_mesh_ply(const std::string& path) {
   mesh.faces.reserve(ply.triangles.size());
   for (const auto& t : ply.triangles) mesh.faces.push_back({std::int32_t(t[0]), std::int32_t(t[1]), std::int32_t(t[2])});
   return mesh;
+}
+
+std::string read_ply_comment(const std::string& path, const std::string& key) {
+  std::ifstream in(path, std::ios::binary);
+  const std::string prefix = "comment " + key + " ";
+  std::string line;
+  for (int n = 0; n < 64 && std::getline(in, line); ++n) {
+    if (line == "end_header") break;
+    if (line.compare(0, prefix.size(), prefix) == 0) return line.substr(prefix.size());
+  }
+  return "";
 }
 
 double mesh_signed_volume(const TriangleMesh& mesh) {

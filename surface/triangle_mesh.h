@@ -17,8 +17,13 @@ struct TriangleMesh {
   std::vector<std::array<std::int32_t, 3>> faces;  ///< vertex indices, counter-clockwise from outside
 };
 
-/// Writes `mesh` as a binary little-endian PLY, atomically. Throws std::runtime_error.
-void write_mesh_ply(const std::string& path, const TriangleMesh& mesh);
+/// Writes `mesh` as a binary little-endian PLY, atomically, with `comments`
+/// ("key value" lines, no newline) in its header. Throws std::runtime_error.
+void write_mesh_ply(const std::string& path, const TriangleMesh& mesh, const std::vector<std::string>& comments = {});
+
+/// The value of header line "comment <key> <value>" of a PLY file; empty if
+/// the file has no such line or cannot be read (only the header is read).
+std::string read_ply_comment(const std::string& path, const std::string& key);
 
 /// Reads a PLY written by write_mesh_ply, or any other ascii or binary PLY
 /// mesh (sim/mesh/ply_reader.h; polygons fan-triangulated). Throws

@@ -151,8 +151,13 @@ TEST(RenderSettings, UndrawnDomainFacesFollowTheWallsAsDrawn) {
   EXPECT_GT(glass.outset_m[0], 0);
   EXPECT_LT(glass.outset_m[0], 0.01) << "the water past a pane must stay thin";
   EXPECT_EQ(glass.outset_m[3], 0);
+  // With "none" the ground lies on the floor (domain.min.y): the liquid goes on into it there.
   const BoxCut none = faces(R"(, "walls": {"style": "none"})");
-  EXPECT_EQ(none.faces, (std::array<bool, 6>{true, true, true, true, true, true}));
+  EXPECT_EQ(none.faces, (std::array<bool, 6>{true, true, false, true, true, true}));
+  const BoxCut no_ground = faces(R"(, "walls": {"style": "none"}, "ground": {"enabled": false})");
+  EXPECT_EQ(no_ground.faces, (std::array<bool, 6>{true, true, true, true, true, true}));
+  EXPECT_NE(cutaway.tag(), glass.tag());
+  EXPECT_EQ(BoxCut().tag(), "none");
   EXPECT_FALSE(faces("", false).any());
 }
 

@@ -78,7 +78,7 @@ TEST(DensitySurface, MeshCutAtABoxFaceEndsThereClosed) {
   const float r = 0.01f;
   const std::array<int, 3> n = {24, 12, 24};
   const ParticleFrame f = test::lattice_block(n, r);
-  const double lx = 2 * r * n[0], ly = 2 * r * n[1], lz = 2 * r * n[2];
+  const double lx = 2 * r * n[0];
   const SurfaceVolume d = build_surface(f, density_params(0.5 * r));
   BoxCut cut;
   cut.lo_m = {-1, -1, -1};
@@ -93,14 +93,12 @@ TEST(DensitySurface, MeshCutAtABoxFaceEndsThereClosed) {
   EXPECT_GT(x_max_part, 0.5 * lx - 0.01 * r) << "the cap is not on the face";
   const double ratio = mesh_signed_volume(part) / mesh_signed_volume(whole);
   std::printf("  cut at mid-length: volume %.4f of the whole\n", ratio);
-  EXPECT_NEAR(ratio, 0.5 * lx / (lx + 0.0), 0.01) << "the cut mesh is not closed, or not at the face";
+  EXPECT_NEAR(ratio, 0.5, 0.01) << "the cut mesh is not closed, or not at the face";
   // Beside a pane (outset_m), the cut lies that far outside its face.
   cut.outset_m[1] = 0.002;
   double x_max_outset = -1;
   for (const auto& v : d.mesh(0, 0, cut).vertices) x_max_outset = std::max(x_max_outset, double(v[0]));
   EXPECT_NEAR(x_max_outset, 0.5 * lx + 0.002, 0.01 * r);
-  (void)ly;
-  (void)lz;
 }
 
 // surface.filters apply to the density method too (they used to stop the stage: OpenVDB's filters refused

@@ -51,6 +51,26 @@ class SurfaceStage : public ::testing::Test {
   std::string dir_;
 };
 
+// A mesh records the cut it was made with (PLY comment vslsph_cut); a run asking for another cut (other
+// walls or another camera, SurfaceOptions::mesh_cut) remakes it instead of skipping the frame.
+TEST_F(SurfaceStage, MeshCutForOtherWallsIsRemade) {
+  const Scene scene = tiny_scene(3);
+  SurfaceOptions opt;
+  opt.out_dir = dir_;
+  opt.mesh = true;
+  opt.last_frame = 1;
+  opt.mesh_cut.lo_m = {0, 0, 0};
+  opt.mesh_cut.hi_m = {1, 1, 1};
+  opt.mesh_cut.faces[3] = true;  // +y
+  EXPECT_EQ(run_surface_stage(scene, opt, nullptr).frames_written, 1);
+  const std::string ply = frame_path(dir_ + "/mesh", "mesh", 1, "ply");
+  EXPECT_EQ(read_ply_comment(ply, "vslsph_cut"), opt.mesh_cut.tag());
+  EXPECT_EQ(run_surface_stage(scene, opt, nullptr).frames_skipped, 1);
+  opt.mesh_cut.faces[5] = true;  // +z as well: another camera's cut-away wall
+  EXPECT_EQ(run_surface_stage(scene, opt, nullptr).frames_written, 1);
+  EXPECT_EQ(read_ply_comment(ply, "vslsph_cut"), opt.mesh_cut.tag());
+}
+
 TEST_F(SurfaceStage, WritesLevelSetAndMeshPerFrameAndSkipsFinishedFrames) {
   const Scene scene = tiny_scene(3);
   SurfaceOptions opt;
