@@ -59,6 +59,29 @@ inline void row_weights(float oz, float pz, float ab, float inv_h, float scale, 
 #endif
 }
 
+#if defined(__AVX512F__)
+// Two rows at once, j and j + 1 (lanes 0-7 and 8-15, ab0 and ab1): the same
+// operations as row_weights lane by lane, so the same bits.
+inline __m512 row_pair_weights(float oz, float pz, float ab0, float ab1, float inv_h, float scale) {
+  const __m512 iota = _mm512_setr_ps(0.f, 1.f, 2.f, 3.f, 4.f, 5.f, 6.f, 7.f, 0.f, 1.f, 2.f, 3.f, 4.f, 5.f, 6.f, 7.f);
+  const __m512 e = _mm512_sub_ps(_mm512_add_ps(_mm512_set1_ps(oz), iota), _mm512_set1_ps(pz));
+  const __m512 ab = _mm512_mask_blend_ps(__mmask16(0xFF00), _mm512_set1_ps(ab0), _mm512_set1_ps(ab1));
+  const __m512 one = _mm512_set1_ps(1.f);
+  // (the mask forms with every lane on: GCC 12's plain sqrt and min warn of their undefined source)
+  const __mmask16 all = 0xFFFF;
+  const __m512 r2 = _mm512_add_ps(ab, _mm512_mul_ps(e, e));
+  const __m512 r = _mm512_mask_sqrt_ps(r2, all, r2);
+  const __m512 rq = _mm512_mul_ps(r, _mm512_set1_ps(inv_h));
+  const __m512 q = _mm512_mask_min_ps(rq, all, rq, one);
+  const __m512 f = _mm512_sub_ps(one, q);
+  const __m512 inner =
+      _mm512_add_ps(_mm512_mul_ps(_mm512_mul_ps(_mm512_mul_ps(_mm512_set1_ps(6.f), q), q), _mm512_sub_ps(q, one)), one);
+  const __m512 outer = _mm512_mul_ps(_mm512_mul_ps(_mm512_mul_ps(_mm512_set1_ps(2.f), f), f), f);
+  const __m512 shape = _mm512_mask_blend_ps(_mm512_cmp_ps_mask(q, _mm512_set1_ps(0.5f), _CMP_LE_OQ), outer, inner);
+  return _mm512_mul_ps(_mm512_set1_ps(scale), shape);
+}
+#endif
+
 std::size_t dense_size(const std::array<int, 3>& n, const char* what) {
   const std::size_t s = std::size_t(n[0]) * std::size_t(n[1]) * std::size_t(n[2]);
   if (s > kMaxDense)
@@ -211,6 +234,34 @@ void ColourField::evaluate(const std::array<int, 3>& o, float* c, float* cv, int
           // gets shape(1), which is 0 exactly; one that the cut's rounding left out, at q just under 1,
           // now adds about 1e-21.
           const float oz = float(o[2]);
+#if defined(__AVX512F__)
+          // Rows in pairs (j, j + 1) from an even row of the block: a row outside the support adds 0.
+          for (int i = lo[0]; i <= hi[0]; ++i) {
+            const float a = float(i) - p.x[0];
+            const bool v_plane = cv && floor_mod(i, cv_stride) == 0;
+            for (int jl = (lo[1] - o[1]) & ~1; jl <= hi[1] - o[1]; jl += 2) {
+              const int j = o[1] + jl;
+              const float b0 = float(j) - p.x[1], b1 = float(j + 1) - p.x[1];
+              const float ab0 = a * a + b0 * b0, ab1 = a * a + b1 * b1;
+              if (ab0 >= h2 && ab1 >= h2) continue;
+              const __m512 w16 = row_pair_weights(oz, p.x[2], ab0, ab1, inv_h, p.scale);
+              float* crow = c + (((i - o[0]) << 6) | (jl << 3));
+              _mm512_storeu_ps(crow, _mm512_add_ps(_mm512_loadu_ps(crow), w16));
+              if (!v_plane) continue;
+              float w[2 * kBlock];
+              _mm512_storeu_ps(w, w16);
+              for (int row = 0; row < 2; ++row) {
+                if (floor_mod(j + row, cv_stride) != 0) continue;
+                float* vrow = cv + 3 * (((i - o[0]) << 6) | ((jl + row) << 3));
+                for (int k = 0; k < kBlock; k += cv_stride) {
+                  vrow[3 * k] += w[row * kBlock + k] * p.v[0];
+                  vrow[3 * k + 1] += w[row * kBlock + k] * p.v[1];
+                  vrow[3 * k + 2] += w[row * kBlock + k] * p.v[2];
+                }
+              }
+            }
+          }
+#else
           for (int i = lo[0]; i <= hi[0]; ++i) {
             const float a = float(i) - p.x[0];
             for (int j = lo[1]; j <= hi[1]; ++j) {
@@ -231,6 +282,7 @@ void ColourField::evaluate(const std::array<int, 3>& o, float* c, float* cv, int
               }
             }
           }
+#endif
         }
       }
 }
