@@ -149,8 +149,8 @@ void compute_density(World<D>& w) {
   PairFactor* const fluid_factor = w.fluid_grad_factor.data();
   PairFactor* const boundary_factor = w.boundary_grad_factor.data();
   const std::vector<KernelRadius>& radius = update_kernel_radius(w);
-  const Real* const x = f.x.data()->data();  // D coordinates per particle, contiguous
-  const Real* const radius_reals = &radius.data()->h;
+  const Real* const x = coordinates(f.x);
+  const Real* const radius_reals = radius.empty() ? nullptr : &radius.front().h;
   const Index* const index = w.fluid_neighbors.index.data();
 #pragma omp parallel for schedule(static)
   for (std::ptrdiff_t i = 0; i < n; ++i) {

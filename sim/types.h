@@ -20,6 +20,14 @@ using Vec = Eigen::Matrix<Real, D, 1>;
 template <int D>
 using VecArray = std::vector<Vec<D>>;
 
+/// The coordinates of a VecArray as one array, D Reals per point (Vec<D> has
+/// no padding), for loops that gather by index; null when it is empty (a fluid
+/// before its emitter starts: data()->data() would call through null).
+template <int D>
+const Real* coordinates(const VecArray<D>& v) {
+  return v.empty() ? nullptr : v.data()->data();
+}
+
 using Index = std::uint32_t;
 
 /// Heap bytes a vector keeps (its capacity, not its size): what it holds

@@ -81,7 +81,7 @@ void compute_gather_density(World<D>& w, GradHTerms* t) {
   PairFactor* const own = w.fluid_own_factor.data();
   PairFactor* const other = w.fluid_other_factor.data();
   PairFactor* const own_wall = t->boundary_factor.data();
-  const Real* const x = f.x.data()->data();  // D coordinates per particle, contiguous
+  const Real* const x = coordinates(f.x);
   const Index* const index = w.fluid_neighbors.index.data();
 #pragma omp parallel for schedule(static)
   for (std::ptrdiff_t i = 0; i < n; ++i) {
@@ -92,7 +92,7 @@ void compute_gather_density(World<D>& w, GradHTerms* t) {
     Real rho = f.mass[i] * self;
     Real drho_dh = -f.mass[i] * Real(D) * self;  // times 1/h_i below
     const Index begin = w.fluid_neighbors.offset[i], end = w.fluid_neighbors.offset[i + 1];
-    const Real* const radius_reals = &radius.data()->h;
+    const Real* const radius_reals = radius.empty() ? nullptr : &radius.front().h;
     const std::array<Real, 2> sums =
         kernel.kind() == KernelKind::kCubicSpline
             ? fluid_pair_sums<D, KernelKind::kCubicSpline>(x, f.mass.data(), radius_reals, index, begin, end, xi,
