@@ -184,6 +184,32 @@ TEST(ObstacleSim, RuinsTinyKeepsFluidOutOfTheRuins) {
 // domain by 2 s). That is the physics of that pour, not an energy leak: the
 // mechanical energy never exceeded the supplied energy, and halving the step
 // changed nothing.)
+// The tank's 3 cm walls under the tiny scene's 8 cm support hold a resting pool by their boundary particles
+// alone: once it has settled, the mesh collision safety net moves no particle (issue 9: thin walls got
+// 0.65-0.69 of a wall's Akinci volume, and the net became the real wall). Disabled: it fails today, an open
+// defect of issue 9. Measured 2026-12-24 (WCSPH, c = 20 m/s, 576 particles): 198 moves by 0.6 s and 476 by
+// 1.2 s, so the net still holds the settled pool at about 460 moves a second.
+TEST(ObstacleSim, DISABLED_RestingPoolInTheTankNeedsNoSafetyNet) {
+  const std::string tank = std::string(VSLSPH_SOURCE_DIR) + "/assets/tank/tank.obj";
+  const Scene scene = parse_scene(R"({"name": "tank_pool", "dimension": 3, "particle_radius": 0.02,
+    "gravity": [0, -9.81, 0], "domain": {"min": [-0.4, 0, -0.4], "max": [0.4, 1.2, 0.4]},
+    "obstacles": [{"mesh": ")" + tank + R"("}],
+    "fluid": [{"box": {"min": [-0.24, 0.06, -0.24], "max": [0.24, 0.22, 0.24]}}],
+    "time": {"end": 1.2, "fps": 25, "cfl": 0.4, "dt_max": 0.002},
+    "solver": {"method": "wcsph", "speed_of_sound": 20}, "effects": {"viscosity": {"nu": 1e-4}}})",
+                                  "tank_pool.json");
+  Simulation<3> sim(scene);
+  long settled = -1;
+  while (sim.world().time_s < scene.time.end_s) {
+    sim.step(scene.time.end_s - sim.world().time_s);
+    if (settled < 0 && sim.world().time_s >= 0.6) settled = sim.obstacle_corrections();
+  }
+  std::printf("  resting pool in the tank: %zu particles, %ld safety-net moves by 0.6 s, %ld by 1.2 s\n",
+              sim.world().fluid.size(), settled, sim.obstacle_corrections());
+  EXPECT_GT(sim.world().fluid.size(), 500u);
+  EXPECT_EQ(sim.obstacle_corrections(), settled) << "the safety net still moves particles of a settled pool";
+}
+
 TEST(ObstacleSim, PouringTankTinyFillsTheTank) {
   const Scene scene = load_scene(scene_path("pouring_tank_tiny.json"));
   Simulation<3> sim(scene);
