@@ -91,6 +91,9 @@ ObstacleAssets load_obstacles(const Scene& scene, const RenderSettings& s) {
 
 namespace {
 
+/// Secondary rays start this fraction of the scene's size off a surface (RenderWorld::ray_epsilon_m).
+constexpr float kRayOffsetPerSceneSize = 2e-5f;
+
 // The cut-away style's side walls, -x, +x, -z, +z: drawn unless the camera is beyond the wall's outer side.
 std::array<bool, 4> cutaway_walls_drawn(const RenderSettings& s) {
   const Vec3f& eye = s.camera.position;
@@ -124,10 +127,10 @@ BoxCut undrawn_domain_faces(const Scene& scene, const RenderSettings& s) {
     }
     case WallStyle::kGlass: {
       // A pane has no thickness: the water reaches past it by several ray offsets (build_world's
-      // 2e-5 of the scene's size), so that a ray through the pane still enters the water, and a
+      // kRayOffsetPerSceneSize), so that a ray through the pane still enters the water, and a
       // strip that thin does not show.
       Vec3f lo = s.walls.lo.cwiseMin(s.camera.position), hi = s.walls.hi.cwiseMax(s.camera.position);
-      const double outset = 5 * 2e-5 * double((hi - lo).norm());
+      const double outset = 5 * double(kRayOffsetPerSceneSize) * double((hi - lo).norm());
       for (int f : side) {
         cut.faces[f] = true;
         cut.outset_m[f] = outset;
@@ -198,7 +201,7 @@ std::unique_ptr<RenderWorld> build_world(const RenderSettings& s, const Triangle
   lo = lo.cwiseMin(s.camera.position);
   hi = hi.cwiseMax(s.camera.position);
   const float size = std::max((hi - lo).norm(), 1e-3f);
-  w->ray_epsilon_m = 2e-5f * size;
+  w->ray_epsilon_m = kRayOffsetPerSceneSize * size;
   if (s.ground.enabled) {
     w->materials.push_back(s.ground.material);
     const float half = 100 * size;
