@@ -6,7 +6,7 @@
 
 namespace vslsph {
 
-DensityScheme DensityScheme::read(JsonObject& params) {
+DensityScheme DensityScheme::read(JsonObject& params, bool adami_walls) {
   DensityScheme s;
   s.continuity = params.choice("density", "summation", {"summation", "continuity"}) == "continuity";
   if (params.has("density_diffusion")) {
@@ -14,6 +14,11 @@ DensityScheme DensityScheme::read(JsonObject& params) {
     if (!s.continuity)
       params.fail("density_diffusion",
                   "needs \"density\": \"continuity\" (a summation density has no rate to diffuse)");
+    if (!adami_walls)
+      params.fail("density_diffusion",
+                  "needs \"boundary_pressure\": \"adami\": with Akinci's wall term the diffusion drains the "
+                  "density the first layer needs to hold the fluid up, and it sinks onto the walls "
+                  "(sim/density_diffusion.h)");
     DensityDiffusion d;
     d.model = o.choice("model", "fourtakas", {"molteni", "fourtakas"}) == "molteni"
                   ? DensityDiffusion::Model::kMolteni

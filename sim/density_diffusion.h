@@ -2,7 +2,8 @@
 // Continuity-equation density with an optional density-diffusion term, for
 // the weakly compressible solvers (WCSPH, VSLSPH). Scene keys in "solver":
 //   "density": "summation" (default) | "continuity"
-//   "density_diffusion": {"model": "molteni" | "fourtakas", "delta": 0.1}   (needs "continuity")
+//   "density_diffusion": {"model": "molteni" | "fourtakas", "delta": 0.1}
+//       (needs "continuity" and "boundary_pressure": "adami")
 //
 // Continuity (Monaghan 1992), with the variable-h pair gradient of Li et al.
 // 2023, Eq. 17 (averaged kernels) and Akinci's static wall:
@@ -19,7 +20,16 @@
 // volume integral of density, is conserved; particle masses are never changed).
 // Without it a resting column loses its hydrostatic density profile at the
 // rate delta h c0 / L^2 (Molteni's term smooths it away).
-// Walls take no part in the diffusion (Akinci boundary particles carry no density).
+// Walls take no part in the diffusion (boundary particles carry no density).
+// Why diffusion needs Adami's walls: Akinci's single wall term holds the fluid
+// up only with the first layer's pressure well above hydrostatic (+71 % on a
+// resting column); the diffusion drains that excess into the layers above, and
+// the first layer sinks until the safety net puts it on the wall faces every
+// step (a resting 2D tank: 141540 such moves in 2 s, none with Adami's walls;
+// the 3D ruins flood: hundreds of particles on the floor face, piling up to
+// 5-8 rho0 in a corner while their integrated density reads 1.05 rho0, until
+// the guard stops the run at 0.75 s). Adami's wall pressure is extrapolated
+// from the fluid, so hydrostatic fluid pressure holds the fluid up.
 
 #include <optional>
 #include <vector>
@@ -39,7 +49,8 @@ struct DensityScheme {
   bool continuity = false;
   std::optional<DensityDiffusion> diffusion;
   /// Reads the two keys from the solver block; throws InputError naming the field.
-  static DensityScheme read(JsonObject& params);
+  /// `adami_walls`: the solver's "boundary_pressure" is "adami" (diffusion needs it).
+  static DensityScheme read(JsonObject& params, bool adami_walls);
 };
 
 /// D_i of the model above, kg/(m^D s), added to *rate (one per fluid particle).

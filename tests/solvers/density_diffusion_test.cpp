@@ -100,7 +100,8 @@ TEST(DensityDiffusion, LowersDensityVarianceOfSloshingTank) {
   for (const char* method : {"wcsph", "vslsph"}) {
     // VSLSPH integrates the density only under its averaged-kernel forces.
     const std::string force = std::string(method) == "vslsph" ? R"(, "pressure_force": "symmetric")" : "";
-    const std::string base = std::string(R"({"method": ")") + method + "\"" + force + R"(, "density": "continuity")";
+    const std::string base = std::string(R"({"method": ")") + method + "\"" + force +
+                             R"(, "boundary_pressure": "adami", "density": "continuity")";
     const SloshResult none = slosh(base + "}");
     const SloshResult molteni = slosh(base + R"(, "density_diffusion": {"model": "molteni"}})");
     const SloshResult fourtakas = slosh(base + R"(, "density_diffusion": {"model": "fourtakas"}})");
@@ -114,16 +115,18 @@ TEST(DensityDiffusion, LowersDensityVarianceOfSloshingTank) {
   }
 }
 
-// A resting tank under continuity density with diffusion settles as the
-// summation density does (tests/solvers/resting_tank_test.cpp's bounds).
-// Known failure, kept as the target: WCSPH + Fourtakas keeps a particle at
-// 0.118 m/s after 2 s, and diffusion doubles every variant's mean residual
-// speed (docs/solvers.md). Run with --gtest_also_run_disabled_tests.
-TEST(DensityDiffusion, DISABLED_ContinuityTankSettles) {
+// A resting tank under continuity density, with and without diffusion, on
+// Adami's walls settles within tests/solvers/resting_tank_test.cpp's bounds,
+// and the wall layer stays off the wall faces: the safety net that puts a
+// particle back on a face never acts. With Akinci's walls diffusion sank the
+// first layer onto the faces (141540 moves in 2 s, WCSPH + Fourtakas, and a
+// particle at 0.118 m/s), which is why diffusion now needs Adami's walls.
+TEST(DensityDiffusion, ContinuityTankSettlesOnAdamiWalls) {
   for (const char* method : {"wcsph", "vslsph"}) {
     for (const char* model : {"none", "molteni", "fourtakas"}) {
       const std::string force = std::string(method) == "vslsph" ? R"(, "pressure_force": "symmetric")" : "";
-      const std::string json = std::string(R"({"method": ")") + method + "\"" + force + R"(, "density": "continuity")" +
+      const std::string json = std::string(R"({"method": ")") + method + "\"" + force +
+                               R"(, "boundary_pressure": "adami", "density": "continuity")" +
                                (std::string(model) == "none"
                                     ? std::string("}")
                                     : std::string(R"(, "density_diffusion": {"model": ")") + model + "\"}}");
@@ -133,11 +136,12 @@ TEST(DensityDiffusion, DISABLED_ContinuityTankSettles) {
       const World<2>& w = sim.world();
       double mean = 0;
       for (const auto& v : w.fluid.v) mean += v.norm() / double(w.fluid.size());
-      std::printf("%s %s: max speed %.3g m/s, mean %.3g m/s, compression error %.3g %%\n", method, model,
-                  max_speed(w), mean, 100 * mean_compression_error(w.fluid.rho, w.rest_density));
-      if (std::string(model) == "none") continue;  // reported only
+      std::printf("%s %s: max speed %.3g m/s, mean %.3g m/s, compression error %.3g %%, wall moves %ld\n", method,
+                  model, max_speed(w), mean, 100 * mean_compression_error(w.fluid.rho, w.rest_density),
+                  sim.wall_corrections());
       EXPECT_LT(max_speed(w), 0.1) << method << " " << model << ": the tank did not settle (m/s)";
       EXPECT_LT(mean_compression_error(w.fluid.rho, w.rest_density), 0.01) << method << " " << model;
+      EXPECT_EQ(sim.wall_corrections(), 0) << method << " " << model << ": particles sank onto the wall faces";
       EXPECT_EQ(sim.removed(), 0);
     }
   }
@@ -154,13 +158,24 @@ TEST(DensityDiffusion, BadKeysAreRefused) {
     return std::string("no error");
   };
   EXPECT_EQ(field(R"({"method": "wcsph", "density_diffusion": {"model": "molteni"}})"), "solver.density_diffusion");
-  EXPECT_EQ(field(R"({"method": "vslsph", "density": "continuity", "density_diffusion": {"model": "x"}})"),
+  EXPECT_EQ(field(R"({"method": "vslsph", "pressure_force": "symmetric", "boundary_pressure": "adami",
+                      "density": "continuity", "density_diffusion": {"model": "x"}})"),
             "solver.density_diffusion.model");
-  EXPECT_EQ(field(R"({"method": "wcsph", "density": "continuity", "density_diffusion": {"delta": 2}})"),
+  EXPECT_EQ(field(R"({"method": "wcsph", "boundary_pressure": "adami", "density": "continuity",
+                      "density_diffusion": {"delta": 2}})"),
             "solver.density_diffusion.delta");
   EXPECT_EQ(field(R"({"method": "wcsph", "density": "sum"})"), "solver.density");
   EXPECT_EQ(field(R"({"method": "wcsph", "boundary_pressure": "mirror"})"), "solver.boundary_pressure");
-  EXPECT_EQ(field(R"({"method": "wcsph", "density": "continuity", "density_diffusion": {}})"), "no error");
+  // Diffusion drains the density Akinci's wall layer needs (sim/density_diffusion.h).
+  EXPECT_EQ(field(R"({"method": "wcsph", "density": "continuity", "density_diffusion": {}})"),
+            "solver.density_diffusion");
+  EXPECT_EQ(field(R"({"method": "vslsph", "pressure_force": "symmetric", "density": "continuity",
+                      "density_diffusion": {}})"),
+            "solver.density_diffusion");
+  EXPECT_EQ(field(R"({"method": "wcsph", "density": "continuity"})"), "no error");
+  EXPECT_EQ(field(R"({"method": "wcsph", "boundary_pressure": "adami", "density": "continuity",
+                      "density_diffusion": {}})"),
+            "no error");
 }
 
 }  // namespace

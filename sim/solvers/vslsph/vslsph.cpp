@@ -63,7 +63,7 @@ Vslsph<D>::Vslsph(JsonObject& params, const Scene& scene) : eos_(EquationOfState
   const std::string force = params.choice("pressure_force", "grad_h", {"grad_h", "symmetric", "eq17"});
   force_ = force == "eq17" ? PressureForce::kEq17 : force == "grad_h" ? PressureForce::kGradH : PressureForce::kSymmetric;
   boundary_pressure_ = read_boundary_pressure(params);
-  density_ = DensityIntegrator<D>(DensityScheme::read(params));
+  density_ = DensityIntegrator<D>(DensityScheme::read(params, boundary_pressure_ == BoundaryPressure::kAdami));
   if (force_ != PressureForce::kSymmetric && boundary_pressure_ == BoundaryPressure::kAdami)
     params.fail("boundary_pressure", "\"adami\" needs \"pressure_force\": \"symmetric\"");
   // The grad-h form's density is its own gather sum, from which Omega follows.

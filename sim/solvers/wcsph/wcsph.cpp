@@ -229,7 +229,7 @@ template <int D>
 Wcsph<D>::Wcsph(JsonObject& params, const Scene& scene)
     : eos_(EquationOfState::read(params, scene, "tait")),
       boundary_pressure_(read_boundary_pressure(params)),
-      density_(DensityScheme::read(params)) {}
+      density_(DensityScheme::read(params, boundary_pressure_ == BoundaryPressure::kAdami)) {}
 
 template <int D>
 StepReport Wcsph<D>::step(World<D>& w, Real dt_limit_s) {
