@@ -35,9 +35,11 @@ H, RHO, G = 0.6, 1000.0, 9.81
 # name: solver keys merged into the scene's "solver" block.
 VARIANTS = {
     'wcsph': {'method': 'wcsph'},
+    'wcsph_adami': {'method': 'wcsph', 'boundary_pressure': 'adami'},
     'wcsph_adami_fourtakas': {'method': 'wcsph', 'boundary_pressure': 'adami', 'density': 'continuity',
                               'density_diffusion': {'model': 'fourtakas'}},
     'vslsph': {'method': 'vslsph'},
+    'vslsph_adami': {'method': 'vslsph', 'pressure_force': 'symmetric', 'boundary_pressure': 'adami'},
     'vslsph_adami_fourtakas': {'method': 'vslsph', 'pressure_force': 'symmetric', 'boundary_pressure': 'adami',
                                'density': 'continuity', 'density_diffusion': {'model': 'fourtakas'}},
     'dfsph': {'method': 'dfsph'},

@@ -16,9 +16,10 @@ DensityScheme DensityScheme::read(JsonObject& params, bool adami_walls) {
                   "needs \"density\": \"continuity\" (a summation density has no rate to diffuse)");
     if (!adami_walls)
       params.fail("density_diffusion",
-                  "needs \"boundary_pressure\": \"adami\": with Akinci's wall term the diffusion drains the "
-                  "density the first layer needs to hold the fluid up, and it sinks onto the walls "
-                  "(sim/density_diffusion.h)");
+                  "needs \"boundary_pressure\": \"adami\" (VSLSPH: with \"pressure_force\": \"symmetric\"), "
+                  "not the default \"akinci\": with Akinci's wall term the diffusion drains the density the "
+                  "first layer needs to hold the fluid up, and it sinks onto the walls (docs/solvers.md, "
+                  "\"Density diffusion\")");
     DensityDiffusion d;
     d.model = o.choice("model", "fourtakas", {"molteni", "fourtakas"}) == "molteni"
                   ? DensityDiffusion::Model::kMolteni

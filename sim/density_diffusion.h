@@ -22,14 +22,15 @@
 // rate delta h c0 / L^2 (Molteni's term smooths it away).
 // Walls take no part in the diffusion (boundary particles carry no density).
 // Why diffusion needs Adami's walls: Akinci's single wall term holds the fluid
-// up only with the first layer's pressure well above hydrostatic (+71 % on a
-// resting column); the diffusion drains that excess into the layers above, and
-// the first layer sinks until the safety net puts it on the wall faces every
-// step (a resting 2D tank: 141540 such moves in 2 s, none with Adami's walls;
-// the 3D ruins flood: hundreds of particles on the floor face, piling up to
-// 5-8 rho0 in a corner while their integrated density reads 1.05 rho0, until
-// the guard stops the run at 0.75 s). Adami's wall pressure is extrapolated
-// from the fluid, so hydrostatic fluid pressure holds the fluid up.
+// up only with the first layer's pressure well above hydrostatic (+72-77 % at
+// the floor of a resting column, summation density); the diffusion drains that
+// excess into the layers above, and the first layer sinks until the safety net
+// puts it on the wall faces every step (a resting 2D tank: 141540 such moves in
+// 2 s, none with Adami's walls; the 3D ruins flood: hundreds of particles on
+// the floor face, piling up to 5-8 rho0 at the foot of a wall while their
+// integrated density reads 1.03-1.13 rho0, until the guard stops the run at
+// 0.75-0.85 s). Adami's wall pressure is extrapolated from the fluid, so
+// hydrostatic fluid pressure holds the fluid up.
 
 #include <optional>
 #include <vector>

@@ -148,16 +148,21 @@ TEST(DensityDiffusion, ContinuityTankSettlesOnAdamiWalls) {
 }
 
 TEST(DensityDiffusion, BadKeysAreRefused) {
-  auto field = [](const std::string& solver) {
+  std::string message;
+  auto field = [&message](const std::string& solver) {
+    message.clear();
     try {
       test::tank_scene_2d(solver, 0.2, 0.1, 0.01, 0.1);
       Simulation<2> sim(test::tank_scene_2d(solver, 0.2, 0.1, 0.01, 0.1));
     } catch (const InputError& e) {
+      message = e.what();
       return e.field();
     }
     return std::string("no error");
   };
-  EXPECT_EQ(field(R"({"method": "wcsph", "density_diffusion": {"model": "molteni"}})"), "solver.density_diffusion");
+  EXPECT_EQ(field(R"({"method": "wcsph", "boundary_pressure": "adami", "density_diffusion": {"model": "molteni"}})"),
+            "solver.density_diffusion");
+  EXPECT_NE(message.find("\"continuity\""), std::string::npos) << message;
   EXPECT_EQ(field(R"({"method": "vslsph", "pressure_force": "symmetric", "boundary_pressure": "adami",
                       "density": "continuity", "density_diffusion": {"model": "x"}})"),
             "solver.density_diffusion.model");
@@ -169,6 +174,7 @@ TEST(DensityDiffusion, BadKeysAreRefused) {
   // Diffusion drains the density Akinci's wall layer needs (sim/density_diffusion.h).
   EXPECT_EQ(field(R"({"method": "wcsph", "density": "continuity", "density_diffusion": {}})"),
             "solver.density_diffusion");
+  EXPECT_NE(message.find("\"adami\""), std::string::npos) << message;
   EXPECT_EQ(field(R"({"method": "vslsph", "pressure_force": "symmetric", "density": "continuity",
                       "density_diffusion": {}})"),
             "solver.density_diffusion");

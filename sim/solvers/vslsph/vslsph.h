@@ -50,7 +50,8 @@
 //                   within 0.2 s whenever h may fall below h0 (docs/solvers.md).
 //   pressure_force  "grad_h" (default) | "symmetric" | "eq17": the pair pressure force (step 4)
 //   boundary_pressure "akinci" (default) | "adami": the wall term, as WCSPH's ("adami" needs "symmetric")
-//   density, density_diffusion  as WCSPH's (sim/density_diffusion.h; "continuity" needs "symmetric" or "eq17")
+//   density, density_diffusion  as WCSPH's (sim/density_diffusion.h; "continuity" needs "symmetric" or "eq17";
+//                   diffusion needs "adami", so "symmetric")
 //   h_min_factor    lower bound of h / h0, default 1.0 (in (0, 1]; see h_update.h for why)
 //   h_max_factor    upper bound of h / h0, default 1.5 (>= 1)
 

@@ -25,7 +25,7 @@
 //   tension_stretch  > 0, default 1: with "stretched", the stretch d / s - 1 that gets the whole limit
 //   boundary_pressure "akinci" (default) | "adami": the wall term (BoundaryPressure below)
 //   density          "summation" (default) | "continuity"; density_diffusion {"model", "delta"}
-//                    (sim/density_diffusion.h)
+//                    (needs "continuity" and "boundary_pressure": "adami"; sim/density_diffusion.h)
 //
 // Pressure acceleration (variable-h safe, averaged kernel gradient):
 //   a_i -= sum_j m_j (p_i/rho_i^2 + p_j/rho_j^2) gradW_ij
