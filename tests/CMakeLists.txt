@@ -1,5 +1,8 @@
 # One GoogleTest executable per library; test files are tests/<library>/*_test.cpp.
 # Labels: unit (fast, default), integration (end to end on tiny scenes, default), slow (studies; not in CI).
+# The suites that run the `vslsph` binary (VSLSPH_BINARY) are built after it; the others need only their
+# libraries, so that the sanitizer build of scripts/test builds no more than the suites it runs.
+set(vslsph_suites_running_the_cli integration_tests mesh_tests reliability_tests slow_tests study_integration_tests)
 function(vslsph_add_test_suite name folder label)
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*_test.cpp)
   if(NOT sources)
@@ -9,7 +12,9 @@ function(vslsph_add_test_suite name folder label)
   target_link_libraries(${name} PRIVATE ${ARGN} GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE VSLSPH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                              VSLSPH_BINARY="$<TARGET_FILE:vslsph>")
-  add_dependencies(${name} vslsph)
+  if(name IN_LIST vslsph_suites_running_the_cli)
+    add_dependencies(${name} vslsph)
+  endif()
   # Passive OpenMP waits: CTest runs suites side by side on 2 cores, and
   # spinning threads of one test then starve the other (tests ran 100x slower).
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${label} ENVIRONMENT OMP_WAIT_POLICY=PASSIVE)
