@@ -2,7 +2,8 @@
 """Wall pressure of a 2D dam break against Buchner's (2002) sensor P1 (issue 17).
 
 usage: scripts/wall_pressure_validation.py [--out DIR] [--vslsph build/apps/vslsph] [--radius R]
-                                           [--variants NAME,NAME...] [--threads N]
+                                           [--variants NAME,NAME...] [--threads N] [--rescore]
+                                           [--peer LABEL=FILE.json:KEY ...]
 
 Runs scenes/wall_pressure_2d.json (H = 0.6 m column, 3.22 m tank, probe P1 on the right wall 0.16 m above the
 floor) under each solver variant, reads DIR/<variant>/probes.csv and compares p / (rho g H) against the
@@ -12,11 +13,18 @@ weighted by its step's length (the digitised curve has no faster content), then:
   arrival   first T at which the raw reading exceeds 0.1 rho g H (measured: between 2.47 and 2.49)
   rise max  the largest average over T in [2, 3.3], the first impact (measured: 0.69)
   plateau   the mean average over T in [3.3, 5.0] (measured: 0.54)
+  median    the median raw reading over T in [3.3, 5.0] (one sample per step; far below the plateau
+            column when the readings are spikes on a near-zero floor)
   peak2     the largest average over T in [5.5, 7], the wave falling back, and its T (measured: 0.88 at 5.83)
   raw max   the largest raw reading over T in [2, 7] (the acoustic spikes a point sensor sees)
   rms       root mean square of average - measured over the measured points with T in [2, 7] that the
             run reached
   within    share of those points where the average is within 0.1 rho g H of the measurement
+--rescore scores the probes.csv files already in DIR/<variant>/ without simulating (a run that ended early
+is marked by where its probes end). --peer scores another code's sensor series the same way: a JSON file
+of TrixiParticles.jl's validation format ({KEY: {"time": [s], "values": [Pa]}}, e.g. its
+validation/dam_break_2d/validation_reference_wcsph_80.json with KEY pressure_P4_fluid_1, the sensor 0.164 m
+above the floor).
 Writes DIR/wall_pressure.md (the table) and DIR/wall_pressure.png (the curves; needs matplotlib).
 Only numpy (and matplotlib for the plot); call /usr/bin/python3.
 """
@@ -83,12 +91,14 @@ def metrics(T, P, Tm, Pm):
         k = np.nanargmax(np.where(w, avg, -np.inf))
         return float(avg[k]), float(Tm[k])
     plateau = avg[(Tm >= 3.3) & (Tm <= 5.0)]
+    raw_plateau = P[(T >= 3.3) & (T <= 5.0)]
     peak2, peak2_T = avg_max(5.5, 7.0)
     raw = P[(T >= 2) & (T <= 7)]
     return {
         'arrival': T[above[0]] if len(above) else float('nan'),
         'first_peak': avg_max(2, 3.3)[0],
         'plateau': float(np.nanmean(plateau)),
+        'median': float(np.median(raw_plateau)) if len(raw_plateau) else float('nan'),
         'peak2': peak2,
         'peak2_T': peak2_T,
         'raw_max': float(raw.max()) if len(raw) else float('nan'),
@@ -105,6 +115,8 @@ def main():
     ap.add_argument('--radius', type=float, default=None, help='particle radius, m (default: the scene\'s)')
     ap.add_argument('--variants', default=','.join(VARIANTS))
     ap.add_argument('--threads', type=int, default=2)
+    ap.add_argument('--rescore', action='store_true', help='score the probes.csv files in DIR, simulate nothing')
+    ap.add_argument('--peer', action='append', default=[], help='LABEL=FILE.json:KEY, another code\'s sensor series')
     args = ap.parse_args()
     scene = json.load(open(os.path.join(ROOT, 'scenes/wall_pressure_2d.json')))
     if args.radius:
@@ -124,6 +136,14 @@ def main():
         with open(scene_path, 'w') as f:
             json.dump(s, f, indent=1)
         probes = os.path.join(folder, 'probes.csv')
+        if args.rescore:
+            if not os.path.exists(probes):
+                sys.exit(f'{name}: no {probes} to rescore')
+            T, P = read_probe(probes)
+            end = float(s['time']['end']) * np.sqrt(G / H)
+            stopped = '' if T[-1] >= end - 0.05 else f'its probes end at T = {T[-1]:.2f} (the scene at {end:.2f})'
+            results[name] = (T, P) + metrics(T, P, Tm, Pm) + (stopped,)
+            continue
         if os.path.exists(probes):  # a run that fails before writing must not be scored on an old file
             os.remove(probes)
         run = subprocess.run([args.vslsph, 'simulate', scene_path, '--out', folder, '--threads', str(args.threads),
@@ -135,14 +155,21 @@ def main():
             sys.exit(f'{name}: no probes.csv: {stopped}')
         T, P = read_probe(probes)
         results[name] = (T, P) + metrics(T, P, Tm, Pm) + (stopped,)
-    lines = ['| variant | arrival T | rise max (T 2-3.3) | plateau (T 3.3-5) | peak 2 (T 5.5-7) at T | raw max | rms | '
-             'within 0.1 |',
-             '|---|---|---|---|---|---|---|---|',
-             '| Buchner 2002 (measured) | 2.47-2.49 | 0.69 | 0.54 | 0.88 at 5.83 | | | |']
+    for peer in args.peer:
+        label, rest = peer.split('=', 1)
+        path, key = rest.rsplit(':', 1)
+        series = json.load(open(path))[key]
+        T = np.array(series['time']) * np.sqrt(G / H)
+        P = np.array(series['values']) / (RHO * G * H)
+        results[label] = (T, P) + metrics(T, P, Tm, Pm) + ('',)
+    lines = ['| variant | arrival T | rise max (T 2-3.3) | plateau (T 3.3-5) | median (T 3.3-5) | peak 2 (T 5.5-7) at T | '
+             'raw max | rms | within 0.1 |',
+             '|---|---|---|---|---|---|---|---|---|',
+             '| Buchner 2002 (measured) | 2.47-2.49 | 0.69 | 0.54 | | 0.88 at 5.83 | | | |']
     notes = []
     for name, (T, P, m, _, stopped) in results.items():
         lines.append(f"| {name}{' (stopped)' if stopped else ''} | {m['arrival']:.2f} | {m['first_peak']:.2f} | "
-                     f"{m['plateau']:.2f} | {m['peak2']:.2f} at {m['peak2_T']:.2f} | {m['raw_max']:.2f} | "
+                     f"{m['plateau']:.2f} | {m['median']:.2f} | {m['peak2']:.2f} at {m['peak2_T']:.2f} | {m['raw_max']:.2f} | "
                      f"{m['rms']:.3f} | {100 * m['within']:.0f} % |")
         if stopped:
             notes.append(f"{name}: stopped after T = {T[-1]:.2f} (last probe row; {m['points']} measured points "

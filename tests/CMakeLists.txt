@@ -10,9 +10,10 @@ function(vslsph_add_test_suite name folder label)
   endif()
   add_executable(${name} ${sources})
   target_link_libraries(${name} PRIVATE ${ARGN} GTest::gtest_main)
-  target_compile_definitions(${name} PRIVATE VSLSPH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-                                             VSLSPH_BINARY="$<TARGET_FILE:vslsph>")
+  target_compile_definitions(${name} PRIVATE VSLSPH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   if(name IN_LIST vslsph_suites_running_the_cli)
+    # Only these see the binary's path: a suite outside the list that reaches for it does not compile.
+    target_compile_definitions(${name} PRIVATE VSLSPH_BINARY="$<TARGET_FILE:vslsph>")
     add_dependencies(${name} vslsph)
   endif()
   # Passive OpenMP waits: CTest runs suites side by side on 2 cores, and

@@ -28,19 +28,27 @@ void check_stored_pressure_rebuilds_the_step(bool warm_start) {
   FrameAccumulator acc;
   sim.advance_to(0.45, &acc);
   World<2>& w = sim.world();
+  if (warm_start) {
+    // The warm start must carry something into this step, or the case repeats the cold one.
+    double carried = 0;
+    for (const char* name : {"dfsph.warm_divergence", "dfsph.warm_density"})
+      for (Real k : w.fluid.carried_values(w.fluid.carry(name, 0))) carried = std::max(carried, double(std::abs(k)));
+    ASSERT_GT(carried, 0) << "no warm start carried into the step";
+  }
   const VecArray<2> x_before = w.fluid.x;
   const VecArray<2> v_before = w.fluid.v;
   const StepReport report = sim.solver().step(w, w.time.dt_max_s);
-  ASSERT_GT(report.iterations, 2) << "a step with little to solve proves little";
   // The step's acceleration (its velocity change over dt) and pressure.
   VecArray<2> applied(w.fluid.size());
-  double largest = 0, largest_p = 0;
+  double largest = 0, largest_pressure_part = 0, largest_p = 0;
   for (std::size_t i = 0; i < w.fluid.size(); ++i) {
     applied[i] = (w.fluid.v[i] - v_before[i]) / report.dt_s;
     largest = std::max(largest, double(applied[i].norm()));
+    largest_pressure_part = std::max(largest_pressure_part, double((applied[i] - w.gravity).norm()));
     largest_p = std::max(largest_p, double(w.fluid.p[i]));
   }
-  ASSERT_GT(largest_p, 0);
+  // A step whose pressure does little proves little: at the impact it is several g.
+  ASSERT_GT(largest_pressure_part, 10) << "m/s^2";
   // Rebuild it from the stored p at the positions the step started from.
   w.fluid.x = x_before;
   update_neighbors(w);
