@@ -20,17 +20,21 @@ add_test(NAME fuzz_seeds COMMAND make_seeds ${fuzz_dir})
 set_tests_properties(fuzz_seeds PROPERTIES LABELS slow FIXTURES_SETUP fuzz_seeds)
 foreach(target scene mesh checkpoint particle_vdb)
   set(dict)
+  set(timeout 10)
   if(target STREQUAL scene)
+    # One input with the tiny dragon's mesh takes 31 s in this build (its boundary sampling; 0.65 s in
+    # Release): above that, an input is a hang.
+    set(timeout 90)
     set(seeds ${PROJECT_SOURCE_DIR}/scenes)
     set(dict -dict=${CMAKE_CURRENT_SOURCE_DIR}/scene.dict)
   else()
     set(seeds ${fuzz_dir}/${target})
   endif()
-  # -timeout: one input taking over 10 s is a finding (a hang); -rss_limit_mb: so is 2 GiB, and (libFuzzer's
+  # -timeout: one input taking over 10 s (the scene target: 90 s) is a finding (a hang); -rss_limit_mb: so is 2 GiB, and (libFuzzer's
   # malloc limit defaults to it) so is any single allocation above 2 GiB. allocator_may_return_null: an impossible
   # malloc returns NULL as without ASan; ASan 14's operator new cannot throw std::bad_alloc and aborts instead.
   add_test(NAME fuzz_${target}
-           COMMAND ${target}_fuzzer -max_total_time=${VSLSPH_FUZZ_SECONDS} -timeout=10 -rss_limit_mb=2048
+           COMMAND ${target}_fuzzer -max_total_time=${VSLSPH_FUZZ_SECONDS} -timeout=${timeout} -rss_limit_mb=2048
                    -print_final_stats=1 ${dict} ${fuzz_dir}/corpus/${target} ${seeds})
   set_tests_properties(fuzz_${target} PROPERTIES LABELS slow FIXTURES_REQUIRED fuzz_seeds
                        TIMEOUT 600 ENVIRONMENT

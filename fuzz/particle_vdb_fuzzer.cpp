@@ -2,10 +2,31 @@
 // read_particle_frame_vdb as the surface and preview stages do.
 // Contract: std::runtime_error naming the file, or a frame.
 #include <cstdint>
+#include <cstdlib>
+#include <new>
 #include <string>
 
 #include "fuzz/fuzz_util.h"
 #include "sim/io/particle_frame.h"
+
+// A corrupt block size makes OpenVDB ask operator new for petabytes. ASan's
+// operator new then aborts (it cannot throw std::bad_alloc), which ended every
+// run of this target at once (docs/reliability.md). Here, for this binary only,
+// operator new is malloc, which ASan's allocator_may_return_null=1 (the ctest's
+// setting) turns into a null return for an impossible size, and a null becomes
+// std::bad_alloc as without ASan: the reader's own handling of it is what is
+// fuzzed. ASan still tracks every block (malloc is its own).
+void* operator new(std::size_t size) {
+  if (void* p = std::malloc(size ? size : 1)) return p;
+  throw std::bad_alloc();
+}
+void* operator new[](std::size_t size) { return operator new(size); }
+void* operator new(std::size_t size, const std::nothrow_t&) noexcept { return std::malloc(size ? size : 1); }
+void* operator new[](std::size_t size, const std::nothrow_t&) noexcept { return std::malloc(size ? size : 1); }
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete[](void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string path = vslsph::fuzz::scratch_file(data, size, ".vdb");

@@ -98,10 +98,10 @@ ParticleFrame read_particle_frame_vdb(const std::string& path) {
   check_vdb_header(path);  // OpenVDB allocates from these lengths unchecked
   ParticleFrame frame;
   vp::PointDataGrid::Ptr grid;
+  openvdb::GridBase::Ptr base;
   try {
     openvdb::io::File file(path);
     file.open();
-    openvdb::GridBase::Ptr base;
     for (auto it = file.beginName(); it != file.endName(); ++it) {
       openvdb::GridBase::Ptr g = file.readGrid(it.gridName());
       if (g->isType<vp::PointDataGrid>()) {
@@ -110,47 +110,54 @@ ParticleFrame read_particle_frame_vdb(const std::string& path) {
       }
     }
     file.close();
-    if (!base) throw std::runtime_error(path + ": holds no VDB Points grid");
-    grid = openvdb::gridPtrCast<vp::PointDataGrid>(base);
   } catch (const openvdb::Exception& e) {
     throw std::runtime_error(path + ": cannot read the VDB file: " + e.what());
   } catch (const std::bad_alloc&) {  // a corrupt compressed-block size (vdb_header_check does not walk the tree)
     throw std::runtime_error(path + ": corrupt VDB file: it asks for more memory than the machine has");
+  } catch (const std::length_error&) {  // a corrupt count: OpenVDB sizes a std::vector from it (found by fuzzing)
+    throw std::runtime_error(path + ": corrupt VDB file: it gives a count larger than any array can hold");
   }
+  if (!base) throw std::runtime_error(path + ": holds no VDB Points grid");
+  grid = openvdb::gridPtrCast<vp::PointDataGrid>(base);
   if (auto t = grid->getMetadata<openvdb::DoubleMetadata>("time")) frame.time_s = t->value();
   if (auto d = grid->getMetadata<openvdb::Int32Metadata>("dimension")) frame.dimension = d->value();
 
-  const auto leaf0 = grid->tree().cbeginLeaf();
-  if (!leaf0) return frame;
-  const vp::AttributeSet::Descriptor& desc = leaf0->attributeSet().descriptor();
-  auto has = [&](const char* name) { return desc.find(name) != vp::AttributeSet::INVALID_POS; };
-  const bool has_v = has("v"), has_pscale = has("pscale"), has_h = has("h"), has_density = has("density"),
-             has_neighbors = has("neighbors"), has_id = has("id");
-  for (auto leaf = grid->tree().cbeginLeaf(); leaf; ++leaf) {
-    vp::AttributeHandle<Vec3f> p(leaf->constAttributeArray("P"));
-    std::unique_ptr<vp::AttributeHandle<Vec3f>> v;
-    std::unique_ptr<vp::AttributeHandle<float>> ps, h, rho;
-    std::unique_ptr<vp::AttributeHandle<std::int32_t>> nb, id;
-    if (has_v) v = std::make_unique<vp::AttributeHandle<Vec3f>>(leaf->constAttributeArray("v"));
-    if (has_pscale) ps = std::make_unique<vp::AttributeHandle<float>>(leaf->constAttributeArray("pscale"));
-    if (has_h) h = std::make_unique<vp::AttributeHandle<float>>(leaf->constAttributeArray("h"));
-    if (has_density) rho = std::make_unique<vp::AttributeHandle<float>>(leaf->constAttributeArray("density"));
-    if (has_neighbors)
-      nb = std::make_unique<vp::AttributeHandle<std::int32_t>>(leaf->constAttributeArray("neighbors"));
-    if (has_id) id = std::make_unique<vp::AttributeHandle<std::int32_t>>(leaf->constAttributeArray("id"));
-    for (auto it = leaf->beginIndexOn(); it; ++it) {
-      const openvdb::Vec3d world = grid->transform().indexToWorld(p.get(*it) + it.getCoord().asVec3d());
-      frame.position.push_back({float(world.x()), float(world.y()), float(world.z())});
-      if (v) {
-        const Vec3f vel = v->get(*it);
-        frame.velocity.push_back({vel.x(), vel.y(), vel.z()});
+  // A corrupt tree can also fail here (a leaf without "P", a truncated attribute array).
+  try {
+    const auto leaf0 = grid->tree().cbeginLeaf();
+    if (!leaf0) return frame;
+    const vp::AttributeSet::Descriptor& desc = leaf0->attributeSet().descriptor();
+    auto has = [&](const char* name) { return desc.find(name) != vp::AttributeSet::INVALID_POS; };
+    const bool has_v = has("v"), has_pscale = has("pscale"), has_h = has("h"), has_density = has("density"),
+               has_neighbors = has("neighbors"), has_id = has("id");
+    for (auto leaf = grid->tree().cbeginLeaf(); leaf; ++leaf) {
+      vp::AttributeHandle<Vec3f> p(leaf->constAttributeArray("P"));
+      std::unique_ptr<vp::AttributeHandle<Vec3f>> v;
+      std::unique_ptr<vp::AttributeHandle<float>> ps, h, rho;
+      std::unique_ptr<vp::AttributeHandle<std::int32_t>> nb, id;
+      if (has_v) v = std::make_unique<vp::AttributeHandle<Vec3f>>(leaf->constAttributeArray("v"));
+      if (has_pscale) ps = std::make_unique<vp::AttributeHandle<float>>(leaf->constAttributeArray("pscale"));
+      if (has_h) h = std::make_unique<vp::AttributeHandle<float>>(leaf->constAttributeArray("h"));
+      if (has_density) rho = std::make_unique<vp::AttributeHandle<float>>(leaf->constAttributeArray("density"));
+      if (has_neighbors)
+        nb = std::make_unique<vp::AttributeHandle<std::int32_t>>(leaf->constAttributeArray("neighbors"));
+      if (has_id) id = std::make_unique<vp::AttributeHandle<std::int32_t>>(leaf->constAttributeArray("id"));
+      for (auto it = leaf->beginIndexOn(); it; ++it) {
+        const openvdb::Vec3d world = grid->transform().indexToWorld(p.get(*it) + it.getCoord().asVec3d());
+        frame.position.push_back({float(world.x()), float(world.y()), float(world.z())});
+        if (v) {
+          const Vec3f vel = v->get(*it);
+          frame.velocity.push_back({vel.x(), vel.y(), vel.z()});
+        }
+        if (ps) frame.pscale.push_back(ps->get(*it));
+        if (h) frame.h.push_back(h->get(*it));
+        if (rho) frame.density.push_back(rho->get(*it));
+        if (nb) frame.neighbors.push_back(nb->get(*it));
+        if (id) frame.id.push_back(id->get(*it));
       }
-      if (ps) frame.pscale.push_back(ps->get(*it));
-      if (h) frame.h.push_back(h->get(*it));
-      if (rho) frame.density.push_back(rho->get(*it));
-      if (nb) frame.neighbors.push_back(nb->get(*it));
-      if (id) frame.id.push_back(id->get(*it));
     }
+  } catch (const openvdb::Exception& e) {
+    throw std::runtime_error(path + ": corrupt VDB file: " + e.what());
   }
   return frame;
 }

@@ -40,6 +40,35 @@ TEST(ParticleVdb, CorruptBlockSizeIsAnErrorNamingTheFile) {
   }
 }
 
+// Found by the fuzzer (2026-12-24, the first run of the particle target past the
+// block-size input): a 10.6 KB particle frame whose corrupt count makes OpenVDB
+// size a std::vector beyond max_size(); std::length_error escaped the reader.
+TEST(ParticleVdb, CorruptCountIsAnErrorNamingTheFile) {
+  const std::string path = std::string(VSLSPH_SOURCE_DIR) + "/tests/reliability/data/fuzz_crash_openvdb_vector_length";
+  try {
+    read_particle_frame_vdb(path);
+    ADD_FAILURE() << "a corrupt file was accepted";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find(path + ": corrupt VDB file"), std::string::npos) << e.what();
+  } catch (const std::exception& e) {
+    ADD_FAILURE() << "not an error naming the file: " << e.what();
+  }
+}
+
+// Found by the fuzzer the same day: a frame whose leaf has no "P" attribute;
+// OpenVDB's LookupError escaped the reader's leaf loop.
+TEST(ParticleVdb, LeafWithoutPositionsIsAnErrorNamingTheFile) {
+  const std::string path = std::string(VSLSPH_SOURCE_DIR) + "/tests/reliability/data/fuzz_crash_openvdb_no_positions";
+  try {
+    read_particle_frame_vdb(path);
+    ADD_FAILURE() << "a corrupt file was accepted";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find(path + ": corrupt VDB file"), std::string::npos) << e.what();
+  } catch (const std::exception& e) {
+    ADD_FAILURE() << "not an error naming the file: " << e.what();
+  }
+}
+
 // Found by the fuzzer: 293 bytes with the VDB magic number and file format
 // version 0, which OpenVDB 10 kept reading (its metadata loop) for over 10 s.
 TEST(ParticleVdb, ImpossibleFormatVersionIsRefusedBeforeOpenVdbReadsIt) {
