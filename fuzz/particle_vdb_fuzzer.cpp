@@ -12,10 +12,13 @@
 // A corrupt block size makes OpenVDB ask operator new for petabytes. ASan's
 // operator new then aborts (it cannot throw std::bad_alloc), which ended every
 // run of this target at once (docs/reliability.md). Here, for this binary only,
-// operator new is malloc, which ASan's allocator_may_return_null=1 (the ctest's
-// setting) turns into a null return for an impossible size, and a null becomes
-// std::bad_alloc as without ASan: the reader's own handling of it is what is
-// fuzzed. ASan still tracks every block (malloc is its own).
+// the plain, array and nothrow forms of operator new are malloc, which returns
+// null for an impossible size under allocator_may_return_null=1 (set below, and
+// by the ctest), and a null becomes std::bad_alloc as without ASan: the reader's
+// own handling of it is what is fuzzed. ASan still catches overflows and uses
+// after free in these blocks, not new/delete mismatches. (The aligned forms
+// stay ASan's, paired with each other: nothing here allocates aligned.)
+extern "C" const char* __asan_default_options() { return "allocator_may_return_null=1"; }
 void* operator new(std::size_t size) {
   if (void* p = std::malloc(size ? size : 1)) return p;
   throw std::bad_alloc();
@@ -27,6 +30,8 @@ void operator delete(void* p) noexcept { std::free(p); }
 void operator delete[](void* p) noexcept { std::free(p); }
 void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+void operator delete(void* p, const std::nothrow_t&) noexcept { std::free(p); }
+void operator delete[](void* p, const std::nothrow_t&) noexcept { std::free(p); }
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string path = vslsph::fuzz::scratch_file(data, size, ".vdb");

@@ -101,7 +101,9 @@ ParticleFrame read_particle_frame_vdb(const std::string& path) {
   openvdb::GridBase::Ptr base;
   try {
     openvdb::io::File file(path);
-    file.open();
+    // No delayed loading (Debian's OpenVDB delays by default): every read of the file, the attribute
+    // pages too, happens inside this try, where a corrupt size's bad_alloc or length_error is caught.
+    file.open(/*delayLoad=*/false);
     for (auto it = file.beginName(); it != file.endName(); ++it) {
       openvdb::GridBase::Ptr g = file.readGrid(it.gridName());
       if (g->isType<vp::PointDataGrid>()) {
@@ -122,7 +124,8 @@ ParticleFrame read_particle_frame_vdb(const std::string& path) {
   if (auto t = grid->getMetadata<openvdb::DoubleMetadata>("time")) frame.time_s = t->value();
   if (auto d = grid->getMetadata<openvdb::Int32Metadata>("dimension")) frame.dimension = d->value();
 
-  // A corrupt tree can also fail here (a leaf without "P", a truncated attribute array).
+  // A corrupt tree can also fail here: a leaf without "P", or offsets that do not fit its arrays
+  // (validateOffsets, before any index is read: AttributeHandle::get does not check).
   try {
     const auto leaf0 = grid->tree().cbeginLeaf();
     if (!leaf0) return frame;
@@ -131,6 +134,7 @@ ParticleFrame read_particle_frame_vdb(const std::string& path) {
     const bool has_v = has("v"), has_pscale = has("pscale"), has_h = has("h"), has_density = has("density"),
                has_neighbors = has("neighbors"), has_id = has("id");
     for (auto leaf = grid->tree().cbeginLeaf(); leaf; ++leaf) {
+      leaf->validateOffsets();
       vp::AttributeHandle<Vec3f> p(leaf->constAttributeArray("P"));
       std::unique_ptr<vp::AttributeHandle<Vec3f>> v;
       std::unique_ptr<vp::AttributeHandle<float>> ps, h, rho;

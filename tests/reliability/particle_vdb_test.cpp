@@ -49,7 +49,9 @@ TEST(ParticleVdb, CorruptCountIsAnErrorNamingTheFile) {
     read_particle_frame_vdb(path);
     ADD_FAILURE() << "a corrupt file was accepted";
   } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find(path + ": corrupt VDB file"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find(path + ": corrupt VDB file: it gives a count larger than any array can hold"),
+              std::string::npos)
+        << e.what();
   } catch (const std::exception& e) {
     ADD_FAILURE() << "not an error naming the file: " << e.what();
   }
@@ -63,7 +65,8 @@ TEST(ParticleVdb, LeafWithoutPositionsIsAnErrorNamingTheFile) {
     read_particle_frame_vdb(path);
     ADD_FAILURE() << "a corrupt file was accepted";
   } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find(path + ": corrupt VDB file"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find(path + ": corrupt VDB file: "), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("Attribute Not Found - P"), std::string::npos) << e.what();
   } catch (const std::exception& e) {
     ADD_FAILURE() << "not an error naming the file: " << e.what();
   }
