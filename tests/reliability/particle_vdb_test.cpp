@@ -28,63 +28,57 @@ TEST(ParticleVdb, CorruptMetadataCountIsRefusedBeforeOpenVdbReadsIt) {
   EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 2.0);
 }
 
+// The message read_particle_frame_vdb gives for tests/reliability/data/<name>, a
+// corrupt file the fuzzer found; a test failure if it is accepted or answered
+// with anything but a std::runtime_error.
+std::string refusal_of(const std::string& name, std::string* path) {
+  *path = std::string(VSLSPH_SOURCE_DIR) + "/tests/reliability/data/" + name;
+  try {
+    read_particle_frame_vdb(*path);
+    ADD_FAILURE() << name << ": a corrupt file was accepted";
+  } catch (const std::runtime_error& e) {
+    return e.what();
+  } catch (const std::exception& e) {
+    ADD_FAILURE() << name << ": not an error naming the file: " << e.what();
+  }
+  return "";
+}
+
 // Also found by the fuzzer: a compressed block whose size field asks OpenVDB
 // for 12.9 PB; std::bad_alloc escaped without the file's name.
 TEST(ParticleVdb, CorruptBlockSizeIsAnErrorNamingTheFile) {
-  const std::string path = std::string(VSLSPH_SOURCE_DIR) + "/tests/reliability/data/fuzz_crash_openvdb_blosc_size";
-  try {
-    read_particle_frame_vdb(path);
-    ADD_FAILURE() << "a corrupt file was accepted";
-  } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find(path + ": corrupt VDB file"), std::string::npos) << e.what();
-  }
+  std::string path;
+  const std::string message = refusal_of("fuzz_crash_openvdb_blosc_size", &path);
+  EXPECT_NE(message.find(path + ": corrupt VDB file"), std::string::npos) << message;
 }
 
 // Found by the fuzzer (2026-12-24, the first run of the particle target past the
 // block-size input): a 10.6 KB particle frame whose corrupt count makes OpenVDB
 // size a std::vector beyond max_size(); std::length_error escaped the reader.
 TEST(ParticleVdb, CorruptCountIsAnErrorNamingTheFile) {
-  const std::string path = std::string(VSLSPH_SOURCE_DIR) + "/tests/reliability/data/fuzz_crash_openvdb_vector_length";
-  try {
-    read_particle_frame_vdb(path);
-    ADD_FAILURE() << "a corrupt file was accepted";
-  } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find(path + ": corrupt VDB file: it gives a count larger than any array can hold"),
-              std::string::npos)
-        << e.what();
-  } catch (const std::exception& e) {
-    ADD_FAILURE() << "not an error naming the file: " << e.what();
-  }
+  std::string path;
+  const std::string message = refusal_of("fuzz_crash_openvdb_vector_length", &path);
+  EXPECT_NE(message.find(path + ": corrupt VDB file: it gives a count larger than any array can hold"),
+            std::string::npos)
+      << message;
 }
 
 // Found by the fuzzer the same day: a frame whose leaf has no "P" attribute;
 // OpenVDB's LookupError escaped the reader's leaf loop.
 TEST(ParticleVdb, LeafWithoutPositionsIsAnErrorNamingTheFile) {
-  const std::string path = std::string(VSLSPH_SOURCE_DIR) + "/tests/reliability/data/fuzz_crash_openvdb_no_positions";
-  try {
-    read_particle_frame_vdb(path);
-    ADD_FAILURE() << "a corrupt file was accepted";
-  } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find(path + ": corrupt VDB file: "), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find("Attribute Not Found - P"), std::string::npos) << e.what();
-  } catch (const std::exception& e) {
-    ADD_FAILURE() << "not an error naming the file: " << e.what();
-  }
+  std::string path;
+  const std::string message = refusal_of("fuzz_crash_openvdb_no_positions", &path);
+  EXPECT_NE(message.find(path + ": corrupt VDB file: "), std::string::npos) << message;
+  EXPECT_NE(message.find("Attribute Not Found - P"), std::string::npos) << message;
 }
 
 // Found by the fuzzer: 293 bytes with the VDB magic number and file format
 // version 0, which OpenVDB 10 kept reading (its metadata loop) for over 10 s.
 TEST(ParticleVdb, ImpossibleFormatVersionIsRefusedBeforeOpenVdbReadsIt) {
-  const std::string path =
-      std::string(VSLSPH_SOURCE_DIR) + "/tests/reliability/data/fuzz_crash_openvdb_metadata_timeout";
-  try {
-    read_particle_frame_vdb(path);
-    ADD_FAILURE() << "a corrupt file was accepted";
-  } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find(path + ": corrupt VDB file: file format version 0, expected 222"),
-              std::string::npos)
-        << e.what();
-  }
+  std::string path;
+  const std::string message = refusal_of("fuzz_crash_openvdb_metadata_timeout", &path);
+  EXPECT_NE(message.find(path + ": corrupt VDB file: file format version 0, expected 222"), std::string::npos)
+      << message;
 }
 
 TEST(ParticleVdb, WrittenFrameStillReadsBack) {
