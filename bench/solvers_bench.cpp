@@ -7,6 +7,8 @@
 //   solvers_bench [--scene FILE] [--time SECONDS] [--methods a,b,...] [Google Benchmark flags]
 //
 // Defaults: scenes/dam_break_3d.json, 0.1 s, wcsph,pcisph,iisph,dfsph,vslsph.
+// A method named "<method>+vh" runs with variable h ("smoothing_length":
+// {"mode": "variable"}, its defaults; sim/smoothing_length/smoothing_length.h).
 // Each method is one benchmark run of one iteration (the simulation is the
 // measurement; repeating it would only multiply minutes). Setup (seeding,
 // boundary volumes) is excluded from the timing. Counters: dt_ms, ms_per_step,
@@ -14,7 +16,9 @@
 // rebuilds (grid searches), fluid_pairs_k and boundary_pairs_k (thousands of list
 // entries per step), cand_over_exact (candidate over exact entries on the steps
 // served by candidate lists), iterations, density_err_mean_pct,
-// density_err_max_pct, steps, particles, and cpu_ms_per_step (CPU time of all
+// density_err_max_pct, neighbors_var (the variance of each particle's fluid +
+// boundary neighbour count, averaged over the steps: the paper's Fig. 4),
+// wall_s_per_sim_s, steps, particles, and cpu_ms_per_step (CPU time of all
 // threads per step: the figure to compare on a loaded machine).
 #include <benchmark/benchmark.h>
 #include <time.h>
@@ -55,7 +59,7 @@ void run_method(benchmark::State& state, const Scene& scene, const std::string& 
     Simulation<D> sim(scene, method);
     state.ResumeTiming();
     long steps = 0, iterations = 0;
-    double err_sum = 0, err_max = 0;
+    double err_sum = 0, err_max = 0, var_sum = 0;
     const double ns_before = sim.world().neighbor_search_s;
     const double grid_before = sim.world().neighbor_grid_s, find_before = sim.world().neighbor_find_s,
                  filter_before = sim.world().neighbor_filter_s;
@@ -83,6 +87,15 @@ void run_method(benchmark::State& state, const Scene& scene, const std::string& 
       double e_max = 0;
       for (Real rho : f.rho) e_max = std::max(e_max, double(rho / sim.world().rest_density - 1));
       err_max = std::max(err_max, e_max);
+      // The lists cover the particles the step saw (an emitter may have added some since).
+      const std::size_t listed = std::min(f.size(), wr.fluid_neighbors.offset.size() - 1);
+      double nb_sum = 0, nb_sq = 0;
+      for (std::size_t i = 0; i < listed; ++i) {
+        const double nb = double(wr.fluid_neighbors.count(i) + wr.boundary_neighbors.count(i));
+        nb_sum += nb;
+        nb_sq += nb * nb;
+      }
+      if (listed > 0) var_sum += nb_sq / double(listed) - (nb_sum / double(listed)) * (nb_sum / double(listed));
       measure_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - m0).count();
     }
     const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -107,6 +120,8 @@ void run_method(benchmark::State& state, const Scene& scene, const std::string& 
     state.counters["iterations"] = double(iterations) / double(steps);
     state.counters["density_err_mean_pct"] = 100 * err_sum / double(steps);
     state.counters["density_err_max_pct"] = 100 * err_max;
+    state.counters["neighbors_var"] = var_sum / double(steps);
+    state.counters["wall_s_per_sim_s"] = (wall_s - measure_s) / sim.world().time_s;
     state.counters["ms_per_step"] = 1e3 * (wall_s - measure_s) / double(steps);
     // measure_s runs on one thread, so its wall time is its CPU time.
     state.counters["cpu_ms_per_step"] = 1e3 * (cpu_s - measure_s) / double(steps);
@@ -150,11 +165,26 @@ int main(int argc, char** argv) {
     std::cerr << e.what() << "\n";
     return 2;
   }
-  for (const std::string& method : config.methods) {
-    const std::string name = "Solver/" + method + "/" + scene.name;
-    auto* b = benchmark::RegisterBenchmark(name.c_str(), [scene, method, config](benchmark::State& st) {
-      if (scene.dimension == 2) run_method<2>(st, scene, method, config.time_s);
-      else run_method<3>(st, scene, method, config.time_s);
+  for (const std::string& spec : config.methods) {
+    const std::string name = "Solver/" + spec + "/" + scene.name;
+    // "<method>+vh": the scene under that method with variable h; its other parameters are the
+    // scene's if it names that method, else the defaults (as for a plain override).
+    const std::string suffix = "+vh";
+    const bool variable_h = spec.size() > suffix.size() && spec.compare(spec.size() - suffix.size(), suffix.size(), suffix) == 0;
+    const std::string method = variable_h ? spec.substr(0, spec.size() - suffix.size()) : spec;
+    if (variable_h && method == "vslsph") {
+      std::cerr << "--methods: vslsph's h is always variable (no \"vslsph+vh\")\n";
+      return 2;
+    }
+    Scene run_scene = scene;
+    if (variable_h) {
+      if (method != scene.solver.method) run_scene.solver.params = nlohmann::json::object();
+      run_scene.solver.method = method;
+      run_scene.solver.params["smoothing_length"] = {{"mode", "variable"}};
+    }
+    auto* b = benchmark::RegisterBenchmark(name.c_str(), [run_scene, method, config](benchmark::State& st) {
+      if (run_scene.dimension == 2) run_method<2>(st, run_scene, method, config.time_s);
+      else run_method<3>(st, run_scene, method, config.time_s);
     });
     b->Iterations(1)->Unit(benchmark::kSecond)->UseRealTime();
   }

@@ -161,11 +161,20 @@ StepReport Simulation<D>::step(Real dt_limit_s) {
   // half the length, up to kMaxRetries times; then accept it (counted).
   constexpr int kMaxRetries = 3;
   const bool can_retry = solver_->iterative();
-  if (can_retry) state_before_ = w.fluid;
+  // The solver's own counters go back too (as a checkpoint saves them), so that a retried step counts once.
+  std::string solver_state_before;
+  if (can_retry) {
+    state_before_ = w.fluid;
+    std::ostringstream saved;
+    solver_->save_state(saved);
+    solver_state_before = saved.str();
+  }
   StepReport report = solver_->step(w, dt_limit_s);
   int cap_hits = report.hit_iteration_cap ? 1 : 0, retries = 0;
   while (can_retry && report.hit_iteration_cap && retries < kMaxRetries) {
     w.fluid = state_before_;
+    std::istringstream saved(solver_state_before);
+    solver_->load_state(saved);
     report = solver_->step(w, report.dt_s / 2);
     ++retries;
     cap_hits += report.hit_iteration_cap ? 1 : 0;

@@ -4,10 +4,12 @@
 
 #include <iosfwd>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "sim/json_reader.h"
+#include "sim/smoothing_length/smoothing_length.h"
 #include "sim/world.h"
 
 namespace vslsph {
@@ -72,10 +74,23 @@ class Solver {
   // Per-particle state a solver keeps across steps lives with the particles
   // (FluidParticles::carry), so that sorting, removal and emission move it.
   /// Other solver state kept across steps (counters), for exact checkpoints.
-  virtual void save_state(std::ostream& out) const {}
-  virtual void load_state(std::istream& in) {}
+  virtual void save_state(std::ostream& out) const {
+    if (variable_h_) variable_h_->save_state(out);
+  }
+  virtual void load_state(std::istream& in) {
+    if (variable_h_) variable_h_->load_state(in);
+  }
   /// Heap bytes of the solver's own per-step arrays (Simulation::memory_use).
   virtual std::size_t heap_bytes() const { return 0; }
+
+  /// The variable-h policy the solver runs, or nullptr with fixed h (sim/smoothing_length/).
+  const VariableSmoothingLength<D>* variable_h() const { return variable_h_ ? &*variable_h_ : nullptr; }
+
+ protected:
+  /// Set by the constructor: always for VSLSPH, from "smoothing_length" for the others. A
+  /// solver runs its update first in every step and its density prediction just before
+  /// the integration.
+  std::optional<VariableSmoothingLength<D>> variable_h_;
 };
 
 /// Creates the solver a scene names, reading and checking its parameters

@@ -1,5 +1,5 @@
 // Eq. 16 of Li et al. 2023 in its three readings, and the safeguards every
-// reading has (sim/solvers/vslsph/h_update.h).
+// reading has (sim/smoothing_length/h_update.h).
 #include <gtest/gtest.h>
 
 #include <cmath>

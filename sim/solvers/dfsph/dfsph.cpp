@@ -25,6 +25,7 @@ Dfsph<D>::Dfsph(JsonObject& params, const Scene& scene)
   warm_fraction_ = params.number("warm_start_fraction", warm_fraction_);
   if (!(warm_fraction_ > 0 && warm_fraction_ <= 1))
     params.fail("warm_start_fraction", "expected a share of the last kappa in (0, 1]");
+  this->variable_h_ = VariableSmoothingLength<D>::read_optional(params);
   // Above kMaxCfl the step is refused up front rather than run into a blow-up
   // (issue 12: CFL 1.0 diverged on a 59k dam break; docs/stability.md).
   if (scene.time.cfl > kMaxCfl)
@@ -130,6 +131,7 @@ int Dfsph<D>::solve(World<D>& w, Real dt, bool divergence) {
 
 template <int D>
 StepReport Dfsph<D>::step(World<D>& w, Real dt_limit_s) {
+  if (this->variable_h_) this->variable_h_->update(w);
   update_neighbors(w);
   compute_density(w);
   FluidParticles<D>& f = w.fluid;
@@ -195,6 +197,7 @@ StepReport Dfsph<D>::step(World<D>& w, Real dt_limit_s) {
   // Hand the corrected velocity to the shared integrator as an acceleration.
 #pragma omp parallel for schedule(static)
   for (std::ptrdiff_t i = 0; i < sn; ++i) f.a[i] = (v_[i] - f.v[i]) / dt;
+  if (this->variable_h_) this->variable_h_->predict_density(w, dt);
   integrate_symplectic_euler(w, dt);
   return report;
 }

@@ -2,7 +2,8 @@
 // Divergence-free SPH (Bender & Koschier 2015; 2017, Algorithms 1-3): a
 // divergence-free solver and a constant-density solver, both Jacobi-style
 // velocity corrections with the stiffness factor alpha_i, with Akinci
-// boundaries as in SPlisHSPlasH's TimeStepDFSPH. Fixed h. One step:
+// boundaries as in SPlisHSPlasH's TimeStepDFSPH. Fixed h unless the scene asks
+// for variable h (smoothing_length below). One step:
 //   neighbours, densities and
 //     alpha_i = rho_i / (|sum_j m_j gradW_ij + rho0 sum_b V_b gradW_ib|^2 + sum_j |m_j gradW_ij|^2)   (Eq. 8)
 //   non-pressure accelerations and dt (CFL, no acoustic limit);
@@ -31,6 +32,8 @@
 //   divergence_min_iterations / divergence_max_iterations   default 1 / 100
 //   warm_start                      default false
 //   warm_start_fraction             share of the last kappa re-applied, in (0, 1], default 0.25
+//   smoothing_length {"mode": "variable", ...}: VSLSPH's variable h under this solver
+//                    (sim/smoothing_length/smoothing_length.h); default fixed h = h0
 
 #include <vector>
 

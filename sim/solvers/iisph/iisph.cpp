@@ -13,10 +13,12 @@ Iisph<D>::Iisph(JsonObject& params, const Scene&) : control_(IterationControl::r
   if (omega_ > 1) params.fail("omega", "expected a relaxation factor in (0, 1]");
   warm_start_ = params.positive("warm_start", 0.5, true);
   if (warm_start_ > 1) params.fail("warm_start", "expected a fraction of the last pressure in [0, 1]");
+  this->variable_h_ = VariableSmoothingLength<D>::read_optional(params);
 }
 
 template <int D>
 StepReport Iisph<D>::step(World<D>& w, Real dt_limit_s) {
+  if (this->variable_h_) this->variable_h_->update(w);
   update_neighbors(w);
   compute_density(w);
   compute_nonpressure_acceleration(w);
@@ -117,6 +119,7 @@ StepReport Iisph<D>::step(World<D>& w, Real dt_limit_s) {
   report.iterations = it;
   report.hit_iteration_cap = control_.capped(it, last_error_);
   add_pressure_acceleration(w);
+  if (this->variable_h_) this->variable_h_->predict_density(w, dt);
   integrate_symplectic_euler(w, dt);
   return report;
 }

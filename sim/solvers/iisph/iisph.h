@@ -2,7 +2,7 @@
 // Implicit incompressible SPH (Ihmsen, Cornelis, Solenthaler, Horvath &
 // Teschner 2014, Algorithm 1), relaxed Jacobi on the pressure Poisson
 // equation, with Akinci boundaries as in SPlisHSPlasH's TimeStepIISPH.
-// Fixed h. With dt from the CFL condition (no acoustic limit):
+// Fixed h unless the scene asks for variable h (smoothing_length below). With dt from the CFL condition (no acoustic limit):
 //   v_adv = v + dt (g + effects)
 //   d_ii = -dt^2 [sum_j m_j/rho_i^2 gradW_ij + rho0 sum_b V_b/rho_i^2 gradW_ib]      (Eq. 9)
 //   rho_adv = rho_i + dt [sum_j m_j v_adv_ij . gradW_ij + rho0 sum_b V_b v_adv_i . gradW_ib]  (Eq. 4)
@@ -24,6 +24,8 @@
 //   omega              relaxation factor, default 0.3; the paper's 0.5 diverged at the wall impact of
 //                      the tiny 2D dam break with our single-layer Akinci walls (docs/solvers.md)
 //   warm_start         p^0 as a fraction of the last step's pressure, default 0.5 (Sec. 3.3)
+//   smoothing_length {"mode": "variable", ...}: VSLSPH's variable h under this solver
+//                    (sim/smoothing_length/smoothing_length.h); default fixed h = h0
 
 #include <vector>
 

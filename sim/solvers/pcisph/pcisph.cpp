@@ -7,10 +7,13 @@
 namespace vslsph {
 
 template <int D>
-Pcisph<D>::Pcisph(JsonObject& params, const Scene&) : control_(IterationControl::read(params, "", 0.1, 3)) {}
+Pcisph<D>::Pcisph(JsonObject& params, const Scene&) : control_(IterationControl::read(params, "", 0.1, 3)) {
+  this->variable_h_ = VariableSmoothingLength<D>::read_optional(params);
+}
 
 template <int D>
 StepReport Pcisph<D>::step(World<D>& w, Real dt_limit_s) {
+  if (this->variable_h_) this->variable_h_->update(w);
   update_neighbors(w);
   compute_density(w);
   compute_nonpressure_acceleration(w);
@@ -76,6 +79,7 @@ StepReport Pcisph<D>::step(World<D>& w, Real dt_limit_s) {
   report.hit_iteration_cap = control_.capped(it, last_error_);
 #pragma omp parallel for schedule(static)
   for (std::ptrdiff_t i = 0; i < sn; ++i) f.a[i] += a_pressure_[i];
+  if (this->variable_h_) this->variable_h_->predict_density(w, dt);
   integrate_symplectic_euler(w, dt);
   return report;
 }

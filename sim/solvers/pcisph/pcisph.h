@@ -1,6 +1,6 @@
 #pragma once
 // Predictive-corrective incompressible SPH (Solenthaler & Pajarola 2009,
-// Algorithm 2), with fixed h and Akinci boundaries as in SPlisHSPlasH's
+// Algorithm 2), with fixed h (or variable: smoothing_length below) and Akinci boundaries as in SPlisHSPlasH's
 // TimeStepPCISPH. One step:
 //   a_i = g + effects; dt from the CFL condition (no acoustic limit);
 //   p_i = 0, a^p_i = 0; repeat
@@ -21,6 +21,8 @@
 //   max_error_percent  mean compression error target, % of rho0, default 0.1 (docs/solvers.md)
 //   min_iterations     default 3 (the paper's minimum)
 //   max_iterations     default 100
+//   smoothing_length {"mode": "variable", ...}: VSLSPH's variable h under this solver
+//                    (sim/smoothing_length/smoothing_length.h); default fixed h = h0
 
 #include <vector>
 

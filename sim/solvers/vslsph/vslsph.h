@@ -3,7 +3,8 @@
 // (Li, Li, Meng, Zhu & Zhang 2023, "An efficient non-iterative smoothed
 // particle hydrodynamics fluid simulation method with variable smoothing
 // length", Algorithm 2). One step:
-//   1. h_i from the last density by Eq. 16 (sim/solvers/vslsph/h_update.h);
+//   1. h_i from the last density by Eq. 16 (sim/smoothing_length/, the policy
+//      every solver can run; VSLSPH always runs it);
 //   2. neighbours with |x_i - x_j| < max(h_i, h_j);
 //   3. density with the averaged kernel (Eq. 2 with W_ij of Eq. 17);
 //   4. pressure from the equation of state, P = k (rho/rho0 - 1) by default,
@@ -37,23 +38,15 @@
 // Scene parameters ("solver": {"method": "vslsph", ...}):
 //   eos, speed_of_sound | stiffness, exponent, clamp_negative_pressure, tension_limit, tension_form
 //                   as WCSPH (sim/solvers/wcsph/wcsph.h), but eos defaults to "linear" (the paper's)
-//   h_update        "reference" (default) | "recurrence" | "incremental": the reading of Eq. 16
-//   h_density       "predicted" (default) | "last": the density rho' Eq. 16 reads.
-//                   "last" is Algorithm 2 verbatim: the density the previous step computed, at the
-//                   previous positions. "predicted" is that density advanced to the new positions by
-//                   the continuity equation, rho_i + dt sum_j m_j (v_i - v_j) . gradW_ij (+ walls),
-//                   with the step's new velocities: the same positions the next density sees.
-//                   Why: with "last" the h that the next pressure sees lags the compression by one
-//                   step; since a particle's density rises as its own h falls (self term, about
-//                   0.44 d(ln h) at 4 r), part of the pressure then lags the motion, which pumps
-//                   energy into every acoustic oscillation: measured, a resting 2D tank blows up
-//                   within 0.2 s whenever h may fall below h0 (docs/solvers.md).
+//   h_update, h_density, h_min_factor, h_max_factor
+//                   the h update (sim/smoothing_length/smoothing_length.h): the reading of Eq. 16
+//                   ("reference"), the density it reads ("predicted", with the grad-h form the
+//                   own-h gather density advanced by the continuity equation) and the bounds of
+//                   h / h0 (1.0, 1.5)
 //   pressure_force  "grad_h" (default) | "symmetric" | "eq17": the pair pressure force (step 4)
 //   boundary_pressure "akinci" (default) | "adami": the wall term, as WCSPH's ("adami" needs "symmetric")
 //   density, density_diffusion  as WCSPH's (sim/density_diffusion.h; "continuity" needs "symmetric" or "eq17";
 //                   diffusion needs "adami", so "symmetric")
-//   h_min_factor    lower bound of h / h0, default 1.0 (in (0, 1]; see h_update.h for why)
-//   h_max_factor    upper bound of h / h0, default 1.5 (>= 1)
 
 #include <vector>
 
@@ -61,22 +54,10 @@
 #include "sim/json_reader.h"
 #include "sim/solver.h"
 #include "sim/solvers/vslsph/grad_h.h"
-#include "sim/solvers/vslsph/h_update.h"
+#include "sim/smoothing_length/smoothing_length.h"
 #include "sim/solvers/wcsph/wcsph.h"
 
 namespace vslsph {
-
-/// Parses "recurrence" | "reference" | "incremental"; false for anything else.
-bool parse_h_update_rule(const std::string& name, HUpdateRule* out);
-const char* h_update_rule_name(HUpdateRule rule);
-
-/// Counts of the h update since the solver was made (diagnostics for tests and docs).
-struct HClampStats {
-  long particle_steps = 0;   ///< particle updates
-  long at_lower = 0;         ///< updates that hit h_min
-  long at_upper = 0;         ///< updates that hit h_max
-  long longest_run = 0;      ///< most consecutive steps one particle stayed at a clamp
-};
 
 /// Adds the Eq. 17 pressure acceleration of world.fluid.p (and the Akinci wall
 /// term) to world.fluid.a. Uses the gradient factors of the last compute_density:
@@ -91,30 +72,26 @@ class Vslsph final : public Solver<D> {
   /// For tests: a solver with explicit settings.
   Vslsph(const EquationOfState& eos, HUpdateRule rule, const HBounds& bounds, bool predicted_density = true,
          bool grad_h_force = false)
-      : eos_(eos), rule_(rule), bounds_(bounds), predicted_density_(predicted_density),
-        force_(grad_h_force ? PressureForce::kGradH : PressureForce::kSymmetric) {}
+      : eos_(eos), force_(grad_h_force ? PressureForce::kGradH : PressureForce::kSymmetric) {
+    this->variable_h_.emplace(rule, bounds, predicted_density);
+  }
 
   const char* name() const override { return "vslsph"; }
   StepReport step(World<D>& world, Real dt_limit_s) override;
-  void save_state(std::ostream& out) const override;
-  void load_state(std::istream& in) override;
 
   /// Step 1 of Algorithm 2 alone: h_i from the densities in world.fluid.rho.
   void update_smoothing_lengths(World<D>& world);
 
   const EquationOfState& eos() const { return eos_; }
-  HUpdateRule rule() const { return rule_; }
-  const HBounds& bounds() const { return bounds_; }
-  const HClampStats& clamp_stats() const { return stats_; }
+  HUpdateRule rule() const { return this->variable_h_->rule(); }
+  const HBounds& bounds() const { return this->variable_h_->bounds(); }
+  const HClampStats& clamp_stats() const { return this->variable_h_->clamp_stats(); }
   std::size_t heap_bytes() const override {
     return grad_h_.heap_bytes() + vslsph::heap_bytes(boundary_term_) + density_.heap_bytes();
   }
 
  private:
   EquationOfState eos_;
-  HUpdateRule rule_ = HUpdateRule::kReference;
-  HBounds bounds_;
-  bool predicted_density_ = true;
   enum class PressureForce { kSymmetric, kEq17, kGradH };
   PressureForce force_ = PressureForce::kSymmetric;  ///< "pressure_force"
   GradHTerms grad_h_;  ///< the grad-h form's per-step terms
@@ -123,13 +100,6 @@ class Vslsph final : public Solver<D> {
   /// "density", "density_diffusion" (sim/density_diffusion.h). With "continuity" the
   /// density Eq. 16 reads is the integrated one (already at the new positions).
   DensityIntegrator<D> density_;
-  /// rho_h = rho_i + dt Drho_i/Dt with the new velocities (h_density "predicted").
-  void predict_density(World<D>& world, Real dt);
-
-  // Per particle, carried with the particles (world.fluid.carried): the density
-  // Eq. 16 will read (h_density "predicted"), the density one step before the
-  // last (kIncremental) and the current run of consecutive clamped steps.
-  HClampStats stats_;
 };
 
 }  // namespace vslsph

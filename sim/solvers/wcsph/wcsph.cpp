@@ -229,10 +229,15 @@ template <int D>
 Wcsph<D>::Wcsph(JsonObject& params, const Scene& scene)
     : eos_(EquationOfState::read(params, scene, "tait")),
       boundary_pressure_(read_boundary_pressure(params)),
-      density_(DensityScheme::read(params, boundary_pressure_ == BoundaryPressure::kAdami)) {}
+      density_(DensityScheme::read(params, boundary_pressure_ == BoundaryPressure::kAdami)) {
+  this->variable_h_ = VariableSmoothingLength<D>::read_optional(params);
+  // The integrated density is already at the new positions: nothing to predict.
+  if (this->variable_h_ && density_.scheme().continuity) this->variable_h_->read_current_density();
+}
 
 template <int D>
 StepReport Wcsph<D>::step(World<D>& w, Real dt_limit_s) {
+  if (this->variable_h_) this->variable_h_->update(w);
   update_neighbors(w);
   w.track_near_spacing = eos_.tension_form == EquationOfState::TensionForm::kStretched;
   density_.save(w);
@@ -246,6 +251,7 @@ StepReport Wcsph<D>::step(World<D>& w, Real dt_limit_s) {
   StepReport report;
   report.dt_s = cfl_time_step(w, eos_.speed_of_sound, dt_limit_s);
   density_.advance(w, report.dt_s, eos_.speed_of_sound);
+  if (this->variable_h_) this->variable_h_->predict_density(w, report.dt_s);
   integrate_symplectic_euler(w, report.dt_s);
   return report;
 }

@@ -26,6 +26,8 @@
 //   boundary_pressure "akinci" (default) | "adami": the wall term (BoundaryPressure below)
 //   density          "summation" (default) | "continuity"; density_diffusion {"model", "delta"}
 //                    (needs "continuity" and "boundary_pressure": "adami"; sim/density_diffusion.h)
+//   smoothing_length {"mode": "variable", ...}: VSLSPH's variable h under this solver
+//                    (sim/smoothing_length/smoothing_length.h); default fixed h = h0
 //
 // Pressure acceleration (variable-h safe, averaged kernel gradient):
 //   a_i -= sum_j m_j (p_i/rho_i^2 + p_j/rho_j^2) gradW_ij
