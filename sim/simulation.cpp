@@ -183,9 +183,11 @@ StepReport Simulation<D>::step(Real dt_limit_s) {
   report.retries = retries;
   w.time_s += report.dt_s;
   w.last_dt_s = report.dt_s;
-  // A step cut short by the frame end does not lower the growth reference; a
-  // retried one does (the cap hit says the longer step was too long).
-  if (retries > 0 || report.dt_s < dt_limit_s) w.dt_growth_ref_s = report.dt_s;
+  // A step cut short by the frame end does not lower the growth reference; a retried
+  // one does (the cap hit says the longer step was too long). Cut: the limit itself, or
+  // exactly half of it (cfl_time_step splits a remainder of one to two steps in two).
+  const bool cut = report.dt_s == dt_limit_s || 2 * report.dt_s == dt_limit_s;
+  if (retries > 0 || !cut) w.dt_growth_ref_s = report.dt_s;
   ++w.step;
   step_times_.solver_s += seconds_since(stage_start);
   check_guard(w, scene_.guard, max_neighbors_, solver_->name());

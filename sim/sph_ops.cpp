@@ -238,6 +238,12 @@ Real cfl_time_step(const World<D>& w, Real acoustic_speed, Real dt_limit) {
   const Real cap = w.dt_growth_ref_s > 0 ? kStepGrowth * w.dt_growth_ref_s
                                          : (w.time.dt_first_s > 0 ? w.time.dt_first_s : dt);
   dt = std::min(dt, std::max(cap, w.time.dt_min_s));
+  // The frame end: a remainder of one to two steps is taken as two equal steps, not as a
+  // full step and a sliver. A pressure solver removes the compression it finds within the
+  // step it is given, so its correction goes as 1/dt: slivers of 1e-2 to 1e-1 of the step
+  // doubled the kinetic energy of the reduced 3D dam break under DFSPH and PCISPH at the
+  // far-wall impact (docs/stability.md).
+  if (dt_limit > dt && dt_limit < 2 * dt) return dt_limit / 2;
   return std::min(dt, dt_limit);
 }
 

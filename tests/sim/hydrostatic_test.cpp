@@ -22,11 +22,14 @@ std::string column_scene(int dim, double end_s) {
     "effects": {"viscosity": {"nu": 5e-4}}})";
 }
 
-// The pressure at mid-depth is the mean over samples every 0.1 s from settle_s
+// The pressure at mid-depth is the mean over samples every 0.02 s from settle_s
 // to last_s: a column settling from a lattice still bounces acoustically, and
 // the phase of that bounce at one instant moves with round-off (measured on the
 // 3D column, WCSPH: at 0.5 s, +83 Pa with double pair factors and -307 Pa with
 // float ones, both -605 Pa at 0.3 s and within -45 to -122 Pa from 0.8 s on).
+// Samples were 0.1 s apart until the frame-end split of cfl_time_step moved the
+// three-sample mean of the 3D column from -141 to -151 Pa (bound 147); with eleven
+// samples it is -131.6 Pa before the split and -132.6 Pa after it.
 template <int D>
 void check_column(double settle_s, double last_s) {
   const Scene scene = parse_scene(column_scene(D, last_s), "column.json");
@@ -48,7 +51,7 @@ void check_column(double settle_s, double last_s) {
   const double height = double(n0) * std::pow(scene.spacing(), D) / cross;
   double error_sum = 0, top = 0;
   int samples = 0;
-  for (double t = settle_s;; t = std::min(t + 0.1, last_s)) {
+  for (double t = settle_s;; t = std::min(t + 0.02, last_s)) {
     sim.advance_to(t, &acc);
     double p_sum = 0;
     int count = 0;

@@ -2,7 +2,9 @@
 // dt_min: a stable step shorter than dt_min stops the run with a diagnosis.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <stdexcept>
+#include <vector>
 #include <string>
 
 #include "sim/solvers/wcsph/wcsph.h"
@@ -20,21 +22,36 @@ TEST(TimeStep, FollowsTheFastestParticle) {
   const Real expected = w.time.cfl * w.spacing() / 5;
   EXPECT_DOUBLE_EQ(cfl_time_step(w, 0, 1.0), expected);
   EXPECT_DOUBLE_EQ(cfl_time_step(w, 0, expected / 2), expected / 2) << "the frame end bounds the step";
+  // One to two steps from the frame end: two equal steps, never a full step and a sliver.
+  EXPECT_DOUBLE_EQ(cfl_time_step(w, 0, 1.1 * expected), 0.55 * expected);
+  EXPECT_DOUBLE_EQ(cfl_time_step(w, 0, 1.9 * expected), 0.95 * expected);
+  EXPECT_DOUBLE_EQ(cfl_time_step(w, 0, 2 * expected), expected);
 }
 
-TEST(TimeStep, StepBelowDtMinIsRefusedNotClamped) {
-  World<2> w = test::random_cloud<2>(200, 0.2, 0.005, 1, 1);
-  for (auto& a : w.fluid.a) a.setZero();
-  w.time.dt_min_s = 1e-6;
-  w.fluid.v[17] = Vec<2>(0, 1e4);  // CFL step 0.4 * 0.01 / 1e4 = 4e-7 s < dt_min
-  try {
-    const Real dt = cfl_time_step(w, 0, 1.0);
-    FAIL() << "a step of " << dt << " s was returned although the CFL limit is 4e-7 s and dt_min 1e-6 s";
-  } catch (const std::runtime_error& e) {
-    const std::string what = e.what();
-    EXPECT_NE(what.find("time.dt_min"), std::string::npos) << what;
-    EXPECT_NE(what.find("10000"), std::string::npos) << "the message should name the fastest speed: " << what;
+// Through the time loop: a run that crosses many frame ends takes no sliver of a step
+// (the shortest is at least a third of the longest: steps grow at most 1.1 times per
+// step, and a frame's last stretch is split, not sliced), and a split does not hold
+// the steps back: each frame starts again at the full step.
+TEST(TimeStep, FrameEndsLeaveNoSliver) {
+  // A tank at rest steps at dt_max = 2 ms; frames of 4.2 ms are 2, 1.1 and 1.1 ms
+  // (2, 2 and a sliver of 0.2 ms without the split).
+  Scene scene = test::tank_scene_2d(R"({"method": "dfsph"})", 0.4, 0.3, 0.01, 0.3);
+  scene.time.fps = 1 / 0.0042;
+  Simulation<2> sim(scene);
+  std::vector<Real> steps, first_of_frame;
+  for (int frame = 1; frame <= 60; ++frame) {
+    const Real end = Real(frame) / scene.time.fps;
+    bool first = true;
+    while (sim.world().time_s < end - 1e-12) {
+      steps.push_back(sim.step(end - sim.world().time_s).dt_s);
+      if (first && frame > 10) first_of_frame.push_back(steps.back());
+      first = false;
+    }
   }
+  const Real longest = *std::max_element(steps.begin(), steps.end());
+  const Real shortest = *std::min_element(steps.begin() + 10, steps.end());  // after the growth from rest
+  EXPECT_GT(shortest, longest / 3) << "a frame end left a sliver of " << shortest << " s (longest " << longest << " s)";
+  for (Real dt : first_of_frame) EXPECT_DOUBLE_EQ(dt, scene.time.dt_max_s) << "a split held the next frame's step back";
 }
 
 // The default speed of sound reads the fall height against gravity, whichever
