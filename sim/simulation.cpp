@@ -184,9 +184,10 @@ StepReport Simulation<D>::step(Real dt_limit_s) {
   w.time_s += report.dt_s;
   w.last_dt_s = report.dt_s;
   // A step cut short by the frame end does not lower the growth reference; a retried
-  // one does (the cap hit says the longer step was too long). Cut: the limit itself, or
-  // exactly half of it (cfl_time_step splits a remainder of one to two steps in two).
-  const bool cut = report.dt_s == dt_limit_s || 2 * report.dt_s == dt_limit_s;
+  // one does (the cap hit says the longer step was too long). Cut: the limit itself, or,
+  // at a frame end, exactly half of it (cfl_time_step splits a remainder of one to two
+  // steps in two).
+  const bool cut = report.dt_s == dt_limit_s || (w.limit_is_frame_end && 2 * report.dt_s == dt_limit_s);
   if (retries > 0 || !cut) w.dt_growth_ref_s = report.dt_s;
   ++w.step;
   step_times_.solver_s += seconds_since(stage_start);
@@ -285,10 +286,16 @@ void Simulation<D>::advance_to(Real t_end_s, FrameAccumulator* acc, Progress* pr
   // Relative tolerance so that frame times are hit exactly without a sliver step.
   const Real eps = Real(1e-12) * std::max(Real(1), t_end_s);
   while (w.time_s < t_end_s - eps) {
-    Real limit = t_end_s - w.time_s;
-    // Avoid leaving a step much shorter than dt_min before the frame end.
-    if (limit > w.time.dt_max_s && limit < w.time.dt_max_s + w.time.dt_min_s) limit *= Real(0.5);
-    const StepReport r = step(limit);
+    // The frame end: cfl_time_step splits its last stretch rather than cutting a sliver.
+    w.limit_is_frame_end = true;
+    StepReport r;
+    try {
+      r = step(t_end_s - w.time_s);
+    } catch (...) {
+      w.limit_is_frame_end = false;
+      throw;
+    }
+    w.limit_is_frame_end = false;
     acc->steps += 1;
     acc->dt_sum_s += r.dt_s;
     acc->dt_max_s = std::max(acc->dt_max_s, double(r.dt_s));

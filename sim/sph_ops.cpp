@@ -243,7 +243,7 @@ Real cfl_time_step(const World<D>& w, Real acoustic_speed, Real dt_limit) {
   // step it is given, so its correction goes as 1/dt: slivers of 1e-2 to 1e-1 of the step
   // doubled the kinetic energy of the reduced 3D dam break under DFSPH and PCISPH at the
   // far-wall impact (docs/stability.md).
-  if (dt_limit > dt && dt_limit < 2 * dt) return dt_limit / 2;
+  if (w.limit_is_frame_end && dt_limit > dt && dt_limit < 2 * dt) return dt_limit / 2;
   return std::min(dt, dt_limit);
 }
 

@@ -52,9 +52,10 @@ constexpr Real kStepGrowth = Real(1.1);
 /// dt_limit (the frame end). Throws std::runtime_error when it falls below
 /// dt_min: a shorter step is refused, never clamped up. Then the growth limit:
 /// at most time.dt_first for the first step (world.dt_growth_ref_s == 0; no
-/// limit if dt_first is 0), else kStepGrowth * world.dt_growth_ref_s. Last the
-/// frame end: dt_limit if it is shorter, half of it if it is one to two steps away
-/// (never a full step followed by a sliver).
+/// limit if dt_first is 0), else kStepGrowth * world.dt_growth_ref_s. Last
+/// dt_limit: the step if it is shorter; and when dt_limit is a frame end
+/// (world.limit_is_frame_end), half of it if it is one to two steps away: never a
+/// full step followed by a sliver.
 template <int D>
 Real cfl_time_step(const World<D>& world, Real acoustic_speed, Real dt_limit);
 

@@ -151,6 +151,10 @@ struct World {
   /// frame end (a step retried at half length counts at that length); 0 before
   /// the first step. Checkpointed.
   Real dt_growth_ref_s = 0;
+  /// True while the step's dt_limit is a frame end (Simulation::advance_to):
+  /// cfl_time_step then splits a remainder of one to two steps in two. Other
+  /// limits (a caller's "at most dt_max") are only bounds.
+  bool limit_is_frame_end = false;
   /// Largest total acceleration (pressure included) of the last step, m/s^2:
   /// the look-ahead of cfl_time_step. Recomputed from fluid.a on resume.
   Real last_accel_max = 0;

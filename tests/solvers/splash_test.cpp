@@ -7,6 +7,8 @@
 // the impact on the tiny 2D dam break (400 particles), with and without it.
 #include <gtest/gtest.h>
 
+#include <iterator>
+
 #include <algorithm>
 #include <cstdio>
 #include <functional>
@@ -47,7 +49,7 @@ double mechanical_energy(const World<D>& w) {
 // The tiny 2D dam break (0.4 m column, 1.6 m tank, r = 1 cm) with `solver_extra`
 // added to its WCSPH or VSLSPH block; front at 0.3 s (before the wall), loose
 // count over 0.70-0.80 s and energy at 0.8 s (0.35 s after the front reached the far wall).
-SplashResult run_dam_break(const std::string& method, const std::string& solver_extra) {
+SplashResult run_dam_break(const std::string& method, const std::string& solver_extra, double stop_offset_s = 0) {
   const std::string text =
       R"({"name": "splash", "dimension": 2, "particle_radius": 0.01, "gravity": [0, -9.81],
           "domain": {"min": [0, 0], "max": [1.6, 0.8]}, "fluid": [{"box": {"min": [0, 0], "max": [0.4, 0.4]}}],
@@ -60,6 +62,10 @@ SplashResult run_dam_break(const std::string& method, const std::string& solver_
   r.energy0_j = mechanical_energy(sim.world());
   const double h0 = scene.support();
   FrameAccumulator acc;
+  // Extra stops every 0.1 s from stop_offset_s move the frame ends, hence the steps, and
+  // nothing else: another realisation of the same chaotic splash.
+  if (stop_offset_s > 0)
+    for (double t = stop_offset_s; t < 0.3; t += 0.1) sim.advance_to(t, &acc);
   sim.advance_to(0.3, &acc);
   std::vector<double> xs;
   for (std::size_t i = 0; i < sim.world().fluid.size(); ++i)
@@ -78,40 +84,60 @@ SplashResult run_dam_break(const std::string& method, const std::string& solver_
   }
   r.particles = int(w.fluid.size());
   r.energy_j = mechanical_energy(w);
-  std::printf("%s%s: %.2f of %d loose over 0.7-0.8 s, front %.3f m at 0.3 s, energy %.1f -> %.1f J/m\n", method.c_str(),
-              solver_extra.c_str(), r.loose, r.particles, r.front_m, r.energy0_j, r.energy_j);
   return r;
 }
 
-// The tension limit keeps the jet together: the run with a limit of 1 kPa (2D: N/m; a
-// quarter of rho0 g H here) leaves at most 85 % of the loose particles of the same run
-// without it, counted as the mean over 0.70-0.80 s (six instants). Why relative and
-// averaged: the count of a chaotic splash moves with the last bits of the sums. The
-// absolute bound this test had (22 loose at the instant 0.8 s) was set when WCSPH left 17;
-// later changes that left the physics alone gave 22, then 27 (the frame-end split of
-// cfl_time_step, 2026-12-24), while the unlimited run gave 31 and 37: a ratio of 0.71-0.73
-// throughout. Averaged over the window, on the day the criterion changed: WCSPH 22.8 of
-// 28.3 (0.81; 19.8 of 29.3 before the split), VSLSPH 14.8 of 30.3 (0.49; 11.5 of 28.0).
-constexpr double kLooseShare = 0.85;
+// The tension limit keeps the jet together: with a limit of 1 kPa (2D: N/m; a quarter of
+// rho0 g H here) the splash leaves at most 75 % of the loose particles of the same runs
+// without it. A count of loose particles in a chaotic splash is one draw from a wide
+// spread: moving only the frame ends (extra stops, kRealisations of them) gave WCSPH with
+// the limit 10-21 loose particles (mean over 0.70-0.80 s) against 28-36 without, ratios
+// 0.31-0.81 (2026-12-24). So the test compares ensemble means over four realisations,
+// each averaged over six instants: measured WCSPH 16.0 of 29.2 (0.55), stretched 24.5
+// (0.84); VSLSPH 11.0 of 30.3 (0.36), stretched 20.6 (0.68); and with the code before the
+// frame-end split 0.59, 0.86, 0.35 and 0.69. An absolute bound at one instant (22 loose at 0.8 s,
+// set when WCSPH left 17) was crossed by changes that left the physics alone (22, then 27
+// after the frame-end split of cfl_time_step): it measured the draw, not the limit.
+constexpr double kLooseShare = 0.75;
+// "tension_form": "stretched" keeps only the tension of a stretched spacing, and part of
+// the effect: at most 95 % of the unlimited runs' loose particles.
+constexpr double kStretchedLooseShare = 0.95;
+constexpr double kRealisations[] = {0, 0.027, 0.058, 0.089};  // stop offsets, s (0: none)
+
+// Means over the realisations of run_dam_break.
+SplashResult run_ensemble(const std::string& method, const std::string& solver_extra) {
+  SplashResult mean;
+  for (double offset : kRealisations) {
+    const SplashResult r = run_dam_break(method, solver_extra, offset);
+    const double w = 1.0 / double(std::size(kRealisations));
+    mean.loose += w * r.loose;
+    mean.front_m += w * r.front_m;
+    mean.energy_j += w * r.energy_j;
+    mean.energy0_j = r.energy0_j;
+    mean.particles = r.particles;
+  }
+  std::printf("%s%s, mean of %zu realisations: %.2f loose, front %.3f m, energy %.1f J/m\n", method.c_str(),
+              solver_extra.c_str(), std::size(kRealisations), mean.loose, mean.front_m, mean.energy_j);
+  return mean;
+}
 
 class Splash2D : public testing::TestWithParam<const char*> {};
 TEST_P(Splash2D, TensionLimitKeepsTheRunUpJetTogether) {
-  const SplashResult with = run_dam_break(GetParam(), R"(, "tension_limit": 1000)");
-  const SplashResult without = run_dam_break(GetParam(), "");
+  const SplashResult with = run_ensemble(GetParam(), R"(, "tension_limit": 1000)");
+  const SplashResult without = run_ensemble(GetParam(), "");
   EXPECT_LE(with.loose, kLooseShare * without.loose) << with.loose << " loose with the limit, " << without.loose
                                                      << " without";
   // Not bought by damping: the front before the wall within 2 cm (one spacing), and
-  // the mechanical energy at 0.8 s within 5 % of the clamped run's.
+  // the mechanical energy at 0.8 s within 5 % of the clamped runs'.
   EXPECT_NEAR(with.front_m, without.front_m, 0.02);
   EXPECT_NEAR(with.energy_j, without.energy_j, 0.05 * without.energy_j);
-  // "tension_form": "stretched" keeps only the tension of a stretched spacing, and part of the
-  // effect: fewer loose particles than without a limit (averaged as above: WCSPH 24.2 of 28.3,
-  // VSLSPH 17.5 of 30.3; docs/solvers.md, "tension_form").
-  const SplashResult stretched = run_dam_break(GetParam(), R"(, "tension_limit": 1000, "tension_form": "stretched")");
-  EXPECT_LT(stretched.loose, without.loose);
+  const SplashResult stretched = run_ensemble(GetParam(), R"(, "tension_limit": 1000, "tension_form": "stretched")");
+  EXPECT_LE(stretched.loose, kStretchedLooseShare * without.loose)
+      << stretched.loose << " loose with the stretched limit, " << without.loose << " without";
   EXPECT_NEAR(stretched.front_m, without.front_m, 0.02);
   EXPECT_NEAR(stretched.energy_j, without.energy_j, 0.05 * without.energy_j);
 }
+
 INSTANTIATE_TEST_SUITE_P(Solvers, Splash2D, testing::Values("wcsph", "vslsph"));
 
 TEST(TensionLimit, BoundsTheNegativePressure) {

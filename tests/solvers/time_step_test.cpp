@@ -22,7 +22,10 @@ TEST(TimeStep, FollowsTheFastestParticle) {
   const Real expected = w.time.cfl * w.spacing() / 5;
   EXPECT_DOUBLE_EQ(cfl_time_step(w, 0, 1.0), expected);
   EXPECT_DOUBLE_EQ(cfl_time_step(w, 0, expected / 2), expected / 2) << "the frame end bounds the step";
-  // One to two steps from the frame end: two equal steps, never a full step and a sliver.
+  // One to two steps from a frame end: two equal steps, never a full step and a sliver.
+  // Any other limit is only a bound.
+  EXPECT_DOUBLE_EQ(cfl_time_step(w, 0, 1.1 * expected), expected);
+  w.limit_is_frame_end = true;
   EXPECT_DOUBLE_EQ(cfl_time_step(w, 0, 1.1 * expected), 0.55 * expected);
   EXPECT_DOUBLE_EQ(cfl_time_step(w, 0, 1.9 * expected), 0.95 * expected);
   EXPECT_DOUBLE_EQ(cfl_time_step(w, 0, 2 * expected), expected);
@@ -39,19 +42,38 @@ TEST(TimeStep, FrameEndsLeaveNoSliver) {
   scene.time.fps = 1 / 0.0042;
   Simulation<2> sim(scene);
   std::vector<Real> steps, first_of_frame;
-  for (int frame = 1; frame <= 60; ++frame) {
-    const Real end = Real(frame) / scene.time.fps;
-    bool first = true;
-    while (sim.world().time_s < end - 1e-12) {
-      steps.push_back(sim.step(end - sim.world().time_s).dt_s);
-      if (first && frame > 10) first_of_frame.push_back(steps.back());
-      first = false;
-    }
+  bool first = true;
+  int frame = 0;
+  sim.set_step_observer([&](const World<2>&, Real dt) {
+    steps.push_back(dt);
+    if (first && frame > 10) first_of_frame.push_back(dt);
+    first = false;
+  });
+  for (frame = 1; frame <= 60; ++frame) {
+    first = true;
+    FrameAccumulator acc;
+    sim.advance_to(Real(frame) / scene.time.fps, &acc);
   }
+  ASSERT_GT(first_of_frame.size(), 40u);
   const Real longest = *std::max_element(steps.begin(), steps.end());
   const Real shortest = *std::min_element(steps.begin() + 10, steps.end());  // after the growth from rest
   EXPECT_GT(shortest, longest / 3) << "a frame end left a sliver of " << shortest << " s (longest " << longest << " s)";
   for (Real dt : first_of_frame) EXPECT_DOUBLE_EQ(dt, scene.time.dt_max_s) << "a split held the next frame's step back";
+}
+
+TEST(TimeStep, StepBelowDtMinIsRefusedNotClamped) {
+  World<2> w = test::random_cloud<2>(200, 0.2, 0.005, 1, 1);
+  for (auto& a : w.fluid.a) a.setZero();
+  w.time.dt_min_s = 1e-6;
+  w.fluid.v[17] = Vec<2>(0, 1e4);  // CFL step 0.4 * 0.01 / 1e4 = 4e-7 s < dt_min
+  try {
+    const Real dt = cfl_time_step(w, 0, 1.0);
+    FAIL() << "a step of " << dt << " s was returned although the CFL limit is 4e-7 s and dt_min 1e-6 s";
+  } catch (const std::runtime_error& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("time.dt_min"), std::string::npos) << what;
+    EXPECT_NE(what.find("10000"), std::string::npos) << "the message should name the fastest speed: " << what;
+  }
 }
 
 // The default speed of sound reads the fall height against gravity, whichever
