@@ -51,6 +51,7 @@ def main():
         import matplotlib
         matplotlib.use("Agg")
         import matplotlib.pyplot as plt
+        import matplotlib.ticker
     except ImportError:
         print("plot_study.py: matplotlib is not installed for " + sys.executable +
               " (Debian: apt-get install python3-matplotlib); table1.csv and series.csv are written, "
@@ -99,6 +100,10 @@ def main():
             ax.legend(fontsize=7)
         if stable or any(num(r["wall_s_per_sim_s"]) for r in table):
             ax.set_xscale("log")
+            # A range under a decade gets labelled minor ticks that overprint each other: plain numbers.
+            ax.xaxis.set_major_formatter(matplotlib.ticker.FormatStrFormatter("%g"))
+            ax.xaxis.set_minor_formatter(matplotlib.ticker.FormatStrFormatter("%g"))
+            ax.tick_params(axis="x", which="minor", labelsize=6)
         ax.set_xlabel("wall s per simulated s")
         ax.set_ylabel(label)
         ax.grid(alpha=0.3, which="both")
