@@ -100,9 +100,13 @@ def main():
             ax.legend(fontsize=7)
         if stable or any(num(r["wall_s_per_sim_s"]) for r in table):
             ax.set_xscale("log")
-            # A range under a decade gets labelled minor ticks that overprint each other: plain numbers.
+            # Plain numbers: under a decade the default labels its minor ticks as 2x10^0, 3x10^0, ...,
+            # which overprint each other; over more than a decade only the decades are labelled.
             ax.xaxis.set_major_formatter(matplotlib.ticker.FormatStrFormatter("%g"))
-            ax.xaxis.set_minor_formatter(matplotlib.ticker.FormatStrFormatter("%g"))
+            lo, hi = ax.get_xlim()
+            narrow = hi < 10 * lo
+            ax.xaxis.set_minor_formatter(matplotlib.ticker.FormatStrFormatter("%g") if narrow
+                                         else matplotlib.ticker.NullFormatter())
             ax.tick_params(axis="x", which="minor", labelsize=6)
         ax.set_xlabel("wall s per simulated s")
         ax.set_ylabel(label)
