@@ -101,10 +101,10 @@ def main():
         if stable or any(num(r["wall_s_per_sim_s"]) for r in table):
             ax.set_xscale("log")
             # Plain numbers: under a decade the default labels its minor ticks as 2x10^0, 3x10^0, ...,
-            # which overprint each other; over more than a decade only the decades are labelled.
+            # which overprint each other; over more than 20x only the decades are labelled.
             ax.xaxis.set_major_formatter(matplotlib.ticker.FormatStrFormatter("%g"))
             lo, hi = ax.get_xlim()
-            narrow = hi < 10 * lo
+            narrow = hi < 20 * lo
             ax.xaxis.set_minor_formatter(matplotlib.ticker.FormatStrFormatter("%g") if narrow
                                          else matplotlib.ticker.NullFormatter())
             ax.tick_params(axis="x", which="minor", labelsize=6)
