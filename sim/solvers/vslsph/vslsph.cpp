@@ -1,12 +1,6 @@
 #include "sim/solvers/vslsph/vslsph.h"
 
-#include <algorithm>
 #include <cassert>
-#include <cmath>
-#include <istream>
-#include <limits>
-#include <ostream>
-#include <stdexcept>
 
 #include "sim/sph_ops.h"
 
