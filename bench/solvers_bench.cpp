@@ -87,8 +87,8 @@ void run_method(benchmark::State& state, const Scene& scene, const std::string& 
       double e_max = 0;
       for (Real rho : f.rho) e_max = std::max(e_max, double(rho / sim.world().rest_density - 1));
       err_max = std::max(err_max, e_max);
-      // The lists cover the particles the step saw (an emitter may have added some since).
-      const std::size_t listed = std::min(f.size(), wr.fluid_neighbors.offset.size() - 1);
+      // The lists cover the particles the step saw (as stats.csv's neighbors_var, simulation.cpp).
+      const std::size_t listed = sim.listed_particles();
       double nb_sum = 0, nb_sq = 0;
       for (std::size_t i = 0; i < listed; ++i) {
         const double nb = double(wr.fluid_neighbors.count(i) + wr.boundary_neighbors.count(i));

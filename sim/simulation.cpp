@@ -287,15 +287,16 @@ void Simulation<D>::advance_to(Real t_end_s, FrameAccumulator* acc, Progress* pr
   const Real eps = Real(1e-12) * std::max(Real(1), t_end_s);
   while (w.time_s < t_end_s - eps) {
     // The frame end: cfl_time_step splits its last stretch rather than cutting a sliver.
-    w.limit_is_frame_end = true;
+    struct FrameEnd {  // set for this step only, whatever way it ends
+      World<D>& w;
+      explicit FrameEnd(World<D>& world) : w(world) { w.limit_is_frame_end = true; }
+      ~FrameEnd() { w.limit_is_frame_end = false; }
+    };
     StepReport r;
-    try {
+    {
+      const FrameEnd frame_end(w);
       r = step(t_end_s - w.time_s);
-    } catch (...) {
-      w.limit_is_frame_end = false;
-      throw;
     }
-    w.limit_is_frame_end = false;
     acc->steps += 1;
     acc->dt_sum_s += r.dt_s;
     acc->dt_max_s = std::max(acc->dt_max_s, double(r.dt_s));

@@ -12,13 +12,16 @@
 
 namespace vslsph {
 
-bool parse_h_update_rule(const std::string& name, HUpdateRule* out) {
-  if (name == "reference") *out = HUpdateRule::kReference;
-  else if (name == "recurrence") *out = HUpdateRule::kRecurrence;
-  else if (name == "incremental") *out = HUpdateRule::kIncremental;
-  else return false;
-  return true;
+namespace {
+
+// The rule a (validated) "h_update" names.
+HUpdateRule h_update_rule(const std::string& name) {
+  if (name == "recurrence") return HUpdateRule::kRecurrence;
+  if (name == "incremental") return HUpdateRule::kIncremental;
+  return HUpdateRule::kReference;
 }
+
+}  // namespace
 
 const char* h_update_rule_name(HUpdateRule rule) {
   switch (rule) {
@@ -31,7 +34,7 @@ const char* h_update_rule_name(HUpdateRule rule) {
 template <int D>
 VariableSmoothingLength<D> VariableSmoothingLength<D>::read(JsonObject& params) {
   VariableSmoothingLength p;
-  parse_h_update_rule(params.choice("h_update", "reference", {"reference", "recurrence", "incremental"}), &p.rule_);
+  p.rule_ = h_update_rule(params.choice("h_update", "reference", {"reference", "recurrence", "incremental"}));
   p.predicted_density_ = params.choice("h_density", "predicted", {"predicted", "last"}) == "predicted";
   p.bounds_.min_factor = params.positive("h_min_factor", p.bounds_.min_factor);
   if (p.bounds_.min_factor > 1) params.fail("h_min_factor", "expected a number in (0, 1] (a multiple of the initial h)");

@@ -36,8 +36,6 @@
 
 namespace vslsph {
 
-/// Parses "recurrence" | "reference" | "incremental"; false for anything else.
-bool parse_h_update_rule(const std::string& name, HUpdateRule* out);
 const char* h_update_rule_name(HUpdateRule rule);
 
 /// Counts of the h update since the policy was made (diagnostics for tests and docs).
