@@ -179,9 +179,64 @@ TEST(SurfaceTensionAkinci2013, CubeRelaxesTowardSphere3D) {
 struct Drop {
   double radius = 0, p_in = 0, rho_in = 0;  // m, Pa (2D: N/m), kg/m^2
   double period = 0;                        // s, measured; 0 if under 3 sign changes were seen
+  double p_cut = 0;        // Pa (2D: N/m): mechanical pressure across the centre, time-averaged (with `cut`)
+  double peak_q = 0;       // m^2: largest change of the anisotropy Ixx - Iyy per particle after the squeeze
+  double final_q = 0;      // m^2: the change's mean over the last quarter of the sampled window
+  double force_check = 0;  // max |sum_j f_ij - m_i a_i| / max |f_ij| of the pair forces p_cut sums
 };
 
-Drop oscillate_drop(double edge, double expected_period, double speed_of_sound = 3) {
+/// The mechanical pressure of a WCSPH drop under the scene's Akinci surface tension (gamma) and standard
+/// viscosity (nu) at rest: the normal force that the pairs whose segment crosses one of the two diametral
+/// cuts through `c` within R/2 of it transmit, per length (Pa, 2D: N/m; positive when it pushes the halves
+/// apart). Laplace's law for a liquid drop says p = sigma / R here. Also returns, in *check, how far the
+/// pair forces summed over each particle's neighbours are from m_i a_i of the last step, relative to the
+/// largest pair force: the decomposition must be the solver's for p to mean anything.
+double cut_pressure(const World<2>& w, const Vec<2>& c, double radius, double gamma, double nu, double* check) {
+  const FluidParticles<2>& f = w.fluid;
+  VecArray<2> normal;
+  compute_akinci_normals(w, &normal);
+  const FluidGradFactors factor = fluid_grad_factors(w);
+  const double eps = 0.01 * w.spacing() * w.spacing();
+  auto pair_force = [&](std::size_t i, Index e) {  // on i from j = index[e]
+    const Index j = w.fluid_neighbors.index[e];
+    const Vec<2> xij = f.x[i] - f.x[j];
+    const double r = xij.norm();
+    const double dpi = f.p[i] / (f.rho[i] * f.rho[i]), dpj = f.p[j] / (f.rho[j] * f.rho[j]);
+    Vec<2> fij = -f.mass[i] * f.mass[j] * (dpi + dpj) * factor[e] * xij;
+    const double k_ij = 2 * w.rest_density / (f.rho[i] + f.rho[j]);
+    fij += gamma * k_ij *
+           (-0.5 * (f.mass[i] + f.mass[j]) * (normal[i] - normal[j]) -
+            f.mass[i] * f.mass[j] * akinci_cohesion_kernel<2>(r, f.h[i]) / r * xij);
+    const double rho_ij = 0.5 * (f.rho[i] + f.rho[j]);
+    fij += (2 * 4 * nu * f.mass[i] * f.mass[j] * (f.v[i] - f.v[j]).dot(xij) * factor[e] /
+            (rho_ij * (xij.squaredNorm() + eps))) * xij;
+    return fij;
+  };
+  double worst = 0, largest = 0, push = 0;
+  for (std::size_t i = 0; i < f.size(); ++i) {
+    Vec<2> sum = Vec<2>::Zero();
+    for (Index e = w.fluid_neighbors.offset[i]; e < w.fluid_neighbors.offset[i + 1]; ++e) {
+      const Vec<2> fij = pair_force(i, e);
+      sum += fij;
+      largest = std::max(largest, fij.norm());
+      const Vec<2> xj = f.x[w.fluid_neighbors.index[e]];
+      for (int axis = 0; axis < 2; ++axis) {
+        if (f.x[i][axis] <= c[axis] || xj[axis] > c[axis]) continue;  // i beyond the cut, j before it
+        const double t = (f.x[i][axis] - c[axis]) / (f.x[i][axis] - xj[axis]);
+        if (std::abs((f.x[i] + t * (xj - f.x[i]))[1 - axis] - c[1 - axis]) <= 0.5 * radius) push += fij[axis];
+      }
+    }
+    worst = std::max(worst, (sum - f.mass[i] * f.a[i]).norm());
+  }
+  *check = worst / largest;
+  return push / (2 * radius);
+}
+
+/// A 2D drop relaxed from a square of `edge` m (r = 2.5 mm) for 1.5 s, squeezed by v += A (x, -y) with A
+/// chosen so that the deformation is about `amplitude` (relative), then sampled 200 times at
+/// expected_period / 40. With `cut`, the mechanical pressure (cut_pressure) is averaged over 0.8 s first.
+Drop oscillate_drop(double edge, double expected_period, double speed_of_sound = 3, double amplitude = 0.03,
+                    bool cut = false) {
   const Scene scene = parse_scene(blob_scene(2, edge, 0.0025, 0.5, 4.0,
                                              R"({"method": "wcsph", "speed_of_sound": )" +
                                                  std::to_string(speed_of_sound) + "}"),
@@ -209,11 +264,15 @@ Drop oscillate_drop(double edge, double expected_period, double speed_of_sound =
   if (inside == 0) return d;
   d.p_in /= inside;
   d.rho_in /= inside;
-  // A strain rate A deforms the drop by about A / omega (relative): a few per cent.
-  const double strain = 0.03 * 2 * kPi / expected_period;
-  for (std::size_t i = 0; i < w.fluid.size(); ++i) {
-    const Vec<2> r = w.fluid.x[i] - c;
-    w.fluid.v[i] += strain * Vec<2>(r[0], -r[1]);
+  if (cut) {
+    const double t_relaxed = w.time_s;
+    const int samples = 40;
+    for (int k = 1; k <= samples; ++k) {
+      sim.advance_to(t_relaxed + 0.02 * k, &acc);
+      double check = 0;
+      d.p_cut += cut_pressure(w, centre(), d.radius, 0.5, 2e-4, &check) / samples;
+      d.force_check = std::max(d.force_check, check);
+    }
   }
   auto anisotropy = [&] {
     const Vec<2> cc = centre();
@@ -221,12 +280,23 @@ Drop oscillate_drop(double edge, double expected_period, double speed_of_sound =
     for (const Vec<2>& x : w.fluid.x) q += (x - cc)[0] * (x - cc)[0] - (x - cc)[1] * (x - cc)[1];
     return q / n;
   };
+  // A strain rate A deforms the drop by about A / omega (relative).
+  const double strain = amplitude * 2 * kPi / expected_period;
+  const Vec<2> squeeze_centre = centre();
+  const double q_at_rest = anisotropy();
+  for (std::size_t i = 0; i < w.fluid.size(); ++i) {
+    const Vec<2> r = w.fluid.x[i] - squeeze_centre;
+    w.fluid.v[i] += strain * Vec<2>(r[0], -r[1]);
+  }
   const double t0 = w.time_s, sample = expected_period / 40;
+  const int samples = cut ? 200 : 0;  // the diagnostic samples the whole window
   std::vector<double> changes;
   double last = anisotropy();
-  for (int k = 1; k <= 200 && changes.size() < 4; ++k) {
+  for (int k = 1; k <= 200 && (k <= samples || changes.size() < 4); ++k) {
     sim.advance_to(t0 + k * sample, &acc);
     const double now = anisotropy();
+    d.peak_q = std::max(d.peak_q, std::abs(now - q_at_rest));
+    if (k > 150) d.final_q += (now - q_at_rest) / 50;
     if (std::getenv("VSLSPH_PRINT_DROP")) std::printf("t %.4f q %.4g\n", t0 + k * sample, now);
     if ((last < 0) != (now < 0)) changes.push_back(t0 + (k - 1 + last / (last - now)) * sample);
     last = now;
@@ -235,8 +305,29 @@ Drop oscillate_drop(double edge, double expected_period, double speed_of_sound =
   return d;
 }
 
-// Fails today (docs/scene-format.md): the drops oscillate, but their periods scale about as R^0.9, not
-// Rayleigh's R^1.5. Disabled until the model or the measurement is understood; run with
+// Why the test below fails: a diagnostic, not a check (it prints; docs/scene-format.md quotes it). For
+// drops of 16^2 to 64^2 particles it prints the period of a 3 % squeeze, the surface tension sigma_T that
+// Rayleigh's law would need for it, the time-averaged mechanical pressure p_cut across the centre (a
+// liquid's is Laplace's sigma / R), and how much of a 10 % squeeze's anisotropy is left at the end of the
+// window (a liquid returns to round: 0). Run with --gtest_also_run_disabled_tests --gtest_filter='*Elastic*'.
+TEST(SurfaceTensionAkinci2013, DISABLED_DropIsElasticNotCapillary2D) {
+  std::printf("%6s %8s %8s %9s %9s %10s %10s %10s %8s\n", "edge", "R (m)", "T (s)", "T/R^1.5", "sigma_T",
+              "sigma_T/R", "p_cut", "left/peak", "check");
+  for (double edge : {0.04, 0.06, 0.08, 0.1, 0.16}) {
+    const double guess = 0.5 * std::pow(edge / 0.1, 1.5);
+    const Drop small = oscillate_drop(edge, guess, 3, 0.03, true), large = oscillate_drop(edge, guess, 3, 0.1, true);
+    const double sigma_t = small.period > 0 ? 4 * kPi * kPi * 1000 * std::pow(small.radius, 3) / (6 * small.period * small.period) : 0;
+    std::printf("%6.3f %8.4f %8.4f %9.2f %9.3f %10.2f %10.2f %10.2f %8.4f\n", edge, small.radius, small.period,
+                small.period / std::pow(small.radius, 1.5), sigma_t, sigma_t / small.radius, small.p_cut,
+                large.final_q / large.peak_q, std::max(small.force_check, large.force_check));
+    EXPECT_LT(std::max(small.force_check, large.force_check), 0.05) << "the cut's pair forces are not the solver's";
+  }
+}
+
+// Fails (docs/scene-format.md): the drops oscillate, but their periods scale about as R^0.9-1.4, not
+// Rayleigh's R^1.5, and the diagnostic above shows why: under this model a drop is not a capillary liquid
+// (its centre carries far less than Laplace's pressure, and a squeeze leaves a lasting set). Disabled until
+// a surface tension model without bulk cohesion exists; run with
 // --gtest_also_run_disabled_tests --gtest_filter='*Rayleigh*'.
 TEST(SurfaceTensionAkinci2013, DISABLED_DropletOscillatesAtRayleighsPeriod2D) {
   const double c = std::getenv("VSLSPH_DROP_C") ? std::atof(std::getenv("VSLSPH_DROP_C")) : 3.0;  // m/s
