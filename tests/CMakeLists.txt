@@ -35,10 +35,10 @@ vslsph_add_test_suite(reliability_tests reliability unit vslsph_sim vslsph_surfa
 vslsph_add_test_suite(reliability_slow_tests reliability/slow slow vslsph_sim vslsph_surface)
 
 # ThreadSanitizer + Archer over the OpenMP passes of the solver, simulation, effect and stability suites
-# (issue 16): its own clang build in build-tsan/ (about 20 minutes cold on 2 cores), so in the slow set.
-# Exit code 2: clang-14 or Archer (libomp-14-dev) is not installed, reported as skipped.
+# and the ray tracer (issue 16): its own clang build in build-tsan/ (10 minutes cold here), so in the slow
+# set. Exit code 77: clang-14 or Archer (libomp-14-dev) is not installed, reported as skipped.
 add_test(NAME tsan_openmp_suites COMMAND ${PROJECT_SOURCE_DIR}/scripts/test_sanitized --thread)
-set_tests_properties(tsan_openmp_suites PROPERTIES LABELS slow TIMEOUT 10800 SKIP_RETURN_CODE 2)
+set_tests_properties(tsan_openmp_suites PROPERTIES LABELS slow TIMEOUT 10800 SKIP_RETURN_CODE 77)
 
 # DCC round trips (tests/dcc/): our VDB caches read by readers that are not our code. They run
 # Debian's /usr/bin/python3 (python3-openvdb lives there), preferred over a python3 on PATH.

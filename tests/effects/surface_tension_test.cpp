@@ -180,6 +180,7 @@ struct Drop {
   double radius = 0, p_in = 0, rho_in = 0;  // m, Pa (2D: N/m), kg/m^2
   double period = 0;                        // s, measured; 0 if under 3 sign changes were seen
   double p_cut = 0;        // Pa (2D: N/m): mechanical pressure across the centre, time-averaged (with `cut`)
+  double p_cut_parts[3] = {0, 0, 0};  // its WCSPH pressure, surface tension and viscosity parts
   double peak_q = 0;       // m^2: largest change of the anisotropy Ixx - Iyy per particle after the squeeze
   double final_q = 0;      // m^2: the change's mean over the last quarter of the sampled window
   double force_check = 0;  // max |sum_j f_ij - m_i a_i| / max |f_ij| of the pair forces p_cut sums
@@ -188,48 +189,71 @@ struct Drop {
 /// The mechanical pressure of a WCSPH drop under the scene's Akinci surface tension (gamma) and standard
 /// viscosity (nu) at rest: the normal force that the pairs whose segment crosses one of the two diametral
 /// cuts through `c` within R/2 of it transmit, per length (Pa, 2D: N/m; positive when it pushes the halves
-/// apart). Laplace's law for a liquid drop says p = sigma / R here. Also returns, in *check, how far the
-/// pair forces summed over each particle's neighbours are from m_i a_i of the last step, relative to the
-/// largest pair force: the decomposition must be the solver's for p to mean anything.
-double cut_pressure(const World<2>& w, const Vec<2>& c, double radius, double gamma, double nu, double* check) {
-  const FluidParticles<2>& f = w.fluid;
+/// apart). Laplace's law for a liquid drop says p = sigma / R here. Called at the end of a step of size dt
+/// (a step observer), it takes the positions and velocities the step's forces were computed at back from
+/// symplectic Euler (x - v dt, v - a dt), so that the step's pressures, densities, lists and kernel factors
+/// belong to them. parts[0..2] get the WCSPH pressure, surface tension and viscosity shares of p. *check
+/// gets how far the pair forces summed over each particle's neighbours are from m_i a_i of the step,
+/// relative to the largest pair force: the decomposition must be the solver's for p to mean anything.
+double cut_pressure(const World<2>& after, double dt, double radius, double gamma, double nu, double* parts,
+                    double* check) {
+  World<2> w;  // the fields the forces read, at the step's start
+  w.rest_density = after.rest_density;
+  w.fluid = after.fluid;
+  w.fluid_neighbors = after.fluid_neighbors;
+  w.fluid_grad_factor = after.fluid_grad_factor;
+  w.fluid_factors_derived = after.fluid_factors_derived;
+  w.fluid_own_factor = after.fluid_own_factor;
+  w.fluid_other_factor = after.fluid_other_factor;
+  FluidParticles<2>& f = w.fluid;
+  Vec<2> c = Vec<2>::Zero();
+  for (std::size_t i = 0; i < f.size(); ++i) {
+    f.x[i] -= f.v[i] * dt;
+    f.v[i] -= f.a[i] * dt;
+    c += f.x[i];
+  }
+  c /= double(f.size());
   VecArray<2> normal;
   compute_akinci_normals(w, &normal);
   const FluidGradFactors factor = fluid_grad_factors(w);
   const double eps = 0.01 * w.spacing() * w.spacing();
-  auto pair_force = [&](std::size_t i, Index e) {  // on i from j = index[e]
+  // The pair force on i from j = index[e], by part: WCSPH pressure, surface tension, viscosity.
+  auto pair_force = [&](std::size_t i, Index e, Vec<2>* part) {
     const Index j = w.fluid_neighbors.index[e];
     const Vec<2> xij = f.x[i] - f.x[j];
     const double r = xij.norm();
     const double dpi = f.p[i] / (f.rho[i] * f.rho[i]), dpj = f.p[j] / (f.rho[j] * f.rho[j]);
-    Vec<2> fij = -f.mass[i] * f.mass[j] * (dpi + dpj) * factor[e] * xij;
+    part[0] = -f.mass[i] * f.mass[j] * (dpi + dpj) * factor[e] * xij;
     const double k_ij = 2 * w.rest_density / (f.rho[i] + f.rho[j]);
-    fij += gamma * k_ij *
-           (-0.5 * (f.mass[i] + f.mass[j]) * (normal[i] - normal[j]) -
-            f.mass[i] * f.mass[j] * akinci_cohesion_kernel<2>(r, f.h[i]) / r * xij);
+    part[1] = gamma * k_ij *
+              (-0.5 * (f.mass[i] + f.mass[j]) * (normal[i] - normal[j]) -
+               f.mass[i] * f.mass[j] * akinci_cohesion_kernel<2>(r, f.h[i]) / r * xij);
     const double rho_ij = 0.5 * (f.rho[i] + f.rho[j]);
-    fij += (2 * 4 * nu * f.mass[i] * f.mass[j] * (f.v[i] - f.v[j]).dot(xij) * factor[e] /
-            (rho_ij * (xij.squaredNorm() + eps))) * xij;
-    return fij;
+    part[2] = (2 * 4 * nu * f.mass[i] * f.mass[j] * (f.v[i] - f.v[j]).dot(xij) * factor[e] /
+               (rho_ij * (xij.squaredNorm() + eps))) * xij;
   };
-  double worst = 0, largest = 0, push = 0;
+  double worst = 0, largest = 0, push[3] = {0, 0, 0};
   for (std::size_t i = 0; i < f.size(); ++i) {
     Vec<2> sum = Vec<2>::Zero();
     for (Index e = w.fluid_neighbors.offset[i]; e < w.fluid_neighbors.offset[i + 1]; ++e) {
-      const Vec<2> fij = pair_force(i, e);
+      Vec<2> part[3];
+      pair_force(i, e, part);
+      const Vec<2> fij = part[0] + part[1] + part[2];
       sum += fij;
       largest = std::max(largest, fij.norm());
       const Vec<2> xj = f.x[w.fluid_neighbors.index[e]];
       for (int axis = 0; axis < 2; ++axis) {
         if (f.x[i][axis] <= c[axis] || xj[axis] > c[axis]) continue;  // i beyond the cut, j before it
         const double t = (f.x[i][axis] - c[axis]) / (f.x[i][axis] - xj[axis]);
-        if (std::abs((f.x[i] + t * (xj - f.x[i]))[1 - axis] - c[1 - axis]) <= 0.5 * radius) push += fij[axis];
+        if (std::abs((f.x[i] + t * (xj - f.x[i]))[1 - axis] - c[1 - axis]) > 0.5 * radius) continue;
+        for (int k = 0; k < 3; ++k) push[k] += part[k][axis];
       }
     }
     worst = std::max(worst, (sum - f.mass[i] * f.a[i]).norm());
   }
   *check = worst / largest;
-  return push / (2 * radius);
+  for (int k = 0; k < 3; ++k) parts[k] = push[k] / (2 * radius);  // two cuts, each R long
+  return parts[0] + parts[1] + parts[2];
 }
 
 /// A 2D drop relaxed from a square of `edge` m (r = 2.5 mm) for 1.5 s, squeezed by v += A (x, -y) with A
@@ -265,14 +289,23 @@ Drop oscillate_drop(double edge, double expected_period, double speed_of_sound =
   d.p_in /= inside;
   d.rho_in /= inside;
   if (cut) {
+    // At the first step of each of 40 intervals of 0.02 s.
     const double t_relaxed = w.time_s;
     const int samples = 40;
-    for (int k = 1; k <= samples; ++k) {
-      sim.advance_to(t_relaxed + 0.02 * k, &acc);
-      double check = 0;
-      d.p_cut += cut_pressure(w, centre(), d.radius, 0.5, 2e-4, &check) / samples;
+    bool sample_next = false;
+    sim.set_step_observer([&](const World<2>& world, Real dt) {
+      if (!sample_next) return;
+      sample_next = false;
+      double check = 0, parts[3];
+      d.p_cut += cut_pressure(world, dt, d.radius, 0.5, 2e-4, parts, &check) / samples;
+      for (int p = 0; p < 3; ++p) d.p_cut_parts[p] += parts[p] / samples;
       d.force_check = std::max(d.force_check, check);
+    });
+    for (int k = 1; k <= samples; ++k) {
+      sample_next = true;
+      sim.advance_to(t_relaxed + 0.02 * k, &acc);
     }
+    sim.set_step_observer(nullptr);
   }
   auto anisotropy = [&] {
     const Vec<2> cc = centre();
@@ -308,24 +341,29 @@ Drop oscillate_drop(double edge, double expected_period, double speed_of_sound =
 // Why the test below fails: a diagnostic, not a check (it prints; docs/scene-format.md quotes it). For
 // drops of 16^2 to 64^2 particles it prints the period of a 3 % squeeze, the surface tension sigma_T that
 // Rayleigh's law would need for it, the time-averaged mechanical pressure p_cut across the centre (a
-// liquid's is Laplace's sigma / R), and how much of a 10 % squeeze's anisotropy is left at the end of the
-// window (a liquid returns to round: 0). Run with --gtest_also_run_disabled_tests --gtest_filter='*Elastic*'.
+// liquid's is Laplace's sigma / R) with its parts and the mean WCSPH pressure within R/2 (p_eos_in), and how
+// much of a 10 % squeeze's anisotropy is left over the last quarter of the window of 5 guessed periods (a
+// liquid returns to round: 0). The drops are squeezed at 2.3 s (1.5 s of relaxing, 0.8 s of pressure
+// averaging), and the period counts every sign change of the anisotropy in the window, so the figures differ
+// from the test below's. Run with --gtest_also_run_disabled_tests --gtest_filter='*Elastic*'.
 TEST(SurfaceTensionAkinci2013, DISABLED_DropIsElasticNotCapillary2D) {
-  std::printf("%6s %8s %8s %9s %9s %10s %10s %10s %8s\n", "edge", "R (m)", "T (s)", "T/R^1.5", "sigma_T",
-              "sigma_T/R", "p_cut", "left/peak", "check");
+  std::printf("%6s %8s %8s %9s %9s %10s %8s %8s %8s %8s %8s %10s %8s\n", "edge", "R (m)", "T (s)", "T/R^1.5",
+              "sigma_T", "sigma_T/R", "p_cut", "p_wcsph", "p_tens", "p_visc", "p_eos_in", "left/peak", "check");
   for (double edge : {0.04, 0.06, 0.08, 0.1, 0.16}) {
     const double guess = 0.5 * std::pow(edge / 0.1, 1.5);
     const Drop small = oscillate_drop(edge, guess, 3, 0.03, true), large = oscillate_drop(edge, guess, 3, 0.1, true);
     const double sigma_t = small.period > 0 ? 4 * kPi * kPi * 1000 * std::pow(small.radius, 3) / (6 * small.period * small.period) : 0;
-    std::printf("%6.3f %8.4f %8.4f %9.2f %9.3f %10.2f %10.2f %10.2f %8.4f\n", edge, small.radius, small.period,
-                small.period / std::pow(small.radius, 1.5), sigma_t, sigma_t / small.radius, small.p_cut,
-                large.final_q / large.peak_q, std::max(small.force_check, large.force_check));
-    EXPECT_LT(std::max(small.force_check, large.force_check), 0.05) << "the cut's pair forces are not the solver's";
+    std::printf("%6.3f %8.4f %8.4f %9.2f %9.3f %10.2f %8.2f %8.1f %8.1f %8.2f %8.1f %10.2f %8.4f\n", edge,
+                small.radius, small.period, small.period / std::pow(small.radius, 1.5), sigma_t,
+                sigma_t / small.radius, small.p_cut, small.p_cut_parts[0], small.p_cut_parts[1],
+                small.p_cut_parts[2], small.p_in, large.final_q / large.peak_q,
+                std::max(small.force_check, large.force_check));
+    EXPECT_LT(std::max(small.force_check, large.force_check), 0.01) << "the cut's pair forces are not the solver's";
   }
 }
 
-// Fails (docs/scene-format.md): the drops oscillate, but their periods scale about as R^0.9-1.4, not
-// Rayleigh's R^1.5, and the diagnostic above shows why: under this model a drop is not a capillary liquid
+// Fails (docs/scene-format.md): the drops oscillate, but their periods scale about as R^1.06 here (R^0.85
+// over 24^2-40^2 in the diagnostic above), not Rayleigh's R^1.5, and the diagnostic above shows why: under this model a drop is not a capillary liquid
 // (its centre carries far less than Laplace's pressure, and a squeeze leaves a lasting set). Disabled until
 // a surface tension model without bulk cohesion exists; run with
 // --gtest_also_run_disabled_tests --gtest_filter='*Rayleigh*'.
