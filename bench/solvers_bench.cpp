@@ -60,7 +60,7 @@ void run_method(benchmark::State& state, const Scene& scene, const std::string& 
     state.ResumeTiming();
     long steps = 0, iterations = 0;
     double err_sum = 0, err_max = 0, var_sum = 0;
-    const double ns_before = sim.world().neighbor_search_s;
+    const double ns_before = sim.world().neighbor_search_s, density_before = sim.world().density_s;
     const double grid_before = sim.world().neighbor_grid_s, find_before = sim.world().neighbor_find_s,
                  filter_before = sim.world().neighbor_filter_s;
     const auto rebuilds_before = sim.world().neighbor_rebuilds;
@@ -106,6 +106,7 @@ void run_method(benchmark::State& state, const Scene& scene, const std::string& 
     state.counters["particles"] = double(sim.world().fluid.size());
     state.counters["dt_ms"] = 1e3 * sim.world().time_s / double(steps);
     state.counters["ns_ms_per_step"] = 1e3 * ns / double(steps);
+    state.counters["density_ms_per_step"] = 1e3 * (sim.world().density_s - density_before) / double(steps);
     // The parts of ns_ms_per_step, the lists' sizes and how often they were rebuilt.
     const World<D>& w = sim.world();
     state.counters["ns_grid_ms"] = 1e3 * (w.neighbor_grid_s - grid_before) / double(steps);

@@ -195,14 +195,15 @@ std::vector<StageTime> step_stages(const Simulation<D>& sim) {
   const StepTimes& t = sim.step_times();
   const World<D>& w = sim.world();
   std::vector<StageTime> out;
-  double inside_solver = w.neighbor_search_s;
+  double inside_solver = w.neighbor_search_s + w.density_s;
   out.push_back({"neighbour search", w.neighbor_search_s});
+  out.push_back({"density (sums and kernel factors)", w.density_s});
   for (std::size_t k = 0; k < w.effects.size(); ++k) {
     const double s = k < w.effect_s.size() ? w.effect_s[k] : 0.0;
     out.push_back({std::string("effect ") + w.effects[k]->key(), s});
     inside_solver += s;
   }
-  out.push_back({"solver (density, pressure, integration)", std::max(0.0, t.solver_s - inside_solver)});
+  out.push_back({"solver (pressure, forces, integration)", std::max(0.0, t.solver_s - inside_solver)});
   out.push_back({"re-sort", t.sort_s});
   out.push_back({"walls, removal, emitters", t.post_s});
   return out;

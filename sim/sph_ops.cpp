@@ -138,6 +138,7 @@ Real fluid_density_sum(const Real* x, const Real* mass, const Real* radius, cons
 
 template <int D>
 void compute_density(World<D>& w) {
+  const auto start = std::chrono::steady_clock::now();
   FluidParticles<D>& f = w.fluid;
   const BoundaryParticles<D>& b = w.boundary;
   const Kernel<D>& kernel = w.kernel;
@@ -180,6 +181,7 @@ void compute_density(World<D>& w) {
     f.rho[i] = rho + w.rest_density * boundary;
   }
   update_near_spacing(w);
+  w.density_s += std::chrono::duration<Real>(std::chrono::steady_clock::now() - start).count();
 }
 
 template <int D>

@@ -118,6 +118,9 @@ struct World {
   bool track_near_spacing = false;
   std::vector<Real> near_spacing_m;
   Real neighbor_search_s = 0;        ///< wall time spent in update_neighbors, accumulated, s
+  /// Wall time spent in the density passes (compute_density, compute_gather_density: the density sums and
+  /// the kernel factors the step's force loops read), accumulated, s.
+  Real density_s = 0;
   /// Parts of neighbor_search_s, accumulated, s: the fluid grid's build, the
   /// grid searches (fluid and boundary lists) and the filters of candidate lists.
   Real neighbor_grid_s = 0, neighbor_find_s = 0, neighbor_filter_s = 0;

@@ -74,14 +74,18 @@ TEST(EffectRegistry, StageTimesAddUpToTheSteps) {
   FrameAccumulator acc;
   sim.advance_to(0.02, &acc);
   const std::vector<StageTime> stages = step_stages(sim);
-  double sum = 0;
+  double sum = 0, density = 0;
   bool has_effect = false;
   for (const StageTime& s : stages) {
     EXPECT_GE(s.seconds, 0) << s.name;
     sum += s.seconds;
     has_effect |= s.name == "effect viscosity";
+    if (s.name.rfind("density", 0) == 0) density = s.seconds;
   }
   EXPECT_TRUE(has_effect);
+  // The density passes are their own stage, timed where every solver computes them.
+  EXPECT_GT(density, 0);
+  EXPECT_EQ(density, sim.world().density_s);
   EXPECT_NEAR(sum, sim.step_times().total(), 1e-9 + 1e-6 * sum);
   // The steps' wall time is part of the frame's wall time.
   EXPECT_LE(sim.step_times().total(), acc.wall_s * (1 + 1e-9));

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <chrono>
 #include <cmath>
 #include <type_traits>
 
@@ -63,6 +64,7 @@ std::array<Real, 2> fluid_pair_sums(const Real* x, const Real* mass, const Real*
 
 template <int D>
 void compute_gather_density(World<D>& w, GradHTerms* t) {
+  const auto start = std::chrono::steady_clock::now();
   FluidParticles<D>& f = w.fluid;
   const BoundaryParticles<D>& b = w.boundary;
   const Kernel<D>& kernel = w.kernel;
@@ -119,6 +121,7 @@ void compute_gather_density(World<D>& w, GradHTerms* t) {
     t->omega[i] = std::max(Real(1) - t->dh_drho[i] * drho_dh, kMinOmega);
   }
   update_near_spacing(w);
+  w.density_s += std::chrono::duration<Real>(std::chrono::steady_clock::now() - start).count();
 }
 
 template <int D>
