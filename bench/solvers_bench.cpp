@@ -13,6 +13,7 @@
 // measurement; repeating it would only multiply minutes). Setup (seeding,
 // boundary volumes) is excluded from the timing. Counters: dt_ms, ms_per_step,
 // ns_ms_per_step (and its parts ns_grid_ms, ns_find_ms, ns_filter_ms per step),
+// density_ms_per_step (compute_density / compute_gather_density, World::density_s),
 // rebuilds (grid searches), fluid_pairs_k and boundary_pairs_k (thousands of list
 // entries per step), cand_over_exact (candidate over exact entries on the steps
 // served by candidate lists), iterations, density_err_mean_pct,

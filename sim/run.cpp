@@ -203,7 +203,7 @@ std::vector<StageTime> step_stages(const Simulation<D>& sim) {
     out.push_back({std::string("effect ") + w.effects[k]->key(), s});
     inside_solver += s;
   }
-  out.push_back({"solver (pressure, forces, integration)", std::max(0.0, t.solver_s - inside_solver)});
+  out.push_back({"solver (h update, pressure, forces, integration)", std::max(0.0, t.solver_s - inside_solver)});
   out.push_back({"re-sort", t.sort_s});
   out.push_back({"walls, removal, emitters", t.post_s});
   return out;

@@ -55,8 +55,9 @@ struct FrameStats {
 };
 
 /// Where the wall time of Simulation::step went, accumulated over the
-/// simulation's life, s. Neighbour search (world.neighbor_search_s) and the
-/// effects (world.effect_s) are parts of solver_s.
+/// simulation's life, s. Neighbour search (world.neighbor_search_s), the
+/// density passes (world.density_s) and the effects (world.effect_s) are parts
+/// of solver_s.
 struct StepTimes {
   double sort_s = 0;    ///< spatial re-sorting of particle storage
   double solver_s = 0;  ///< Solver::step

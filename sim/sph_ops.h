@@ -26,7 +26,8 @@ template <int D>
 void update_near_spacing(World<D>& world);
 
 /// rho_i = m_i W(0, h_i) + sum_j m_j W_ij + sum_b rho0 V_b W_ib, with the pair
-/// kernel averaged over h_i and h_j (Akinci et al. 2012 boundary term).
+/// kernel averaged over h_i and h_j (Akinci et al. 2012 boundary term). Adds
+/// its wall time to world.density_s.
 template <int D>
 void compute_density(World<D>& world);
 

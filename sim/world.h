@@ -118,8 +118,9 @@ struct World {
   bool track_near_spacing = false;
   std::vector<Real> near_spacing_m;
   Real neighbor_search_s = 0;        ///< wall time spent in update_neighbors, accumulated, s
-  /// Wall time spent in the density passes (compute_density, compute_gather_density: the density sums and
-  /// the kernel factors the step's force loops read), accumulated, s.
+  /// Wall time spent in the density passes (compute_density, compute_gather_density: the density sums,
+  /// the kernel factors the step's force loops read and, with track_near_spacing, the near-spacing pass),
+  /// accumulated, s. VSLSPH's density prediction for the next h is not in it (the solver's remainder).
   Real density_s = 0;
   /// Parts of neighbor_search_s, accumulated, s: the fluid grid's build, the
   /// grid searches (fluid and boundary lists) and the filters of candidate lists.

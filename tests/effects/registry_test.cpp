@@ -68,29 +68,36 @@ TEST(EffectRegistry, NamedEffectGetsItsOwnTimedColumn) {
   EXPECT_EQ(std::count(row.begin(), row.end(), ','), std::count(header.begin(), header.end(), ','));
 }
 
+// WCSPH (compute_density) and VSLSPH (compute_gather_density).
 TEST(EffectRegistry, StageTimesAddUpToTheSteps) {
-  const Scene scene = parse_scene(tank_2d(R"({"viscosity": {"nu": 1e-4}})"), "tank.json");
-  Simulation<2> sim(scene);
-  FrameAccumulator acc;
-  sim.advance_to(0.02, &acc);
-  const std::vector<StageTime> stages = step_stages(sim);
-  double sum = 0, density = 0;
-  bool has_effect = false;
-  for (const StageTime& s : stages) {
-    EXPECT_GE(s.seconds, 0) << s.name;
-    sum += s.seconds;
-    has_effect |= s.name == "effect viscosity";
-    if (s.name.rfind("density", 0) == 0) density = s.seconds;
+  for (const std::string method : {"", "vslsph"}) {
+    const Scene scene = parse_scene(tank_2d(R"({"viscosity": {"nu": 1e-4}})"), "tank.json");
+    Simulation<2> sim(scene, method);
+    FrameAccumulator acc;
+    sim.advance_to(0.02, &acc);
+    const std::vector<StageTime> stages = step_stages(sim);
+    double sum = 0, density = 0, remainder = -1;
+    bool has_effect = false;
+    for (const StageTime& s : stages) {
+      EXPECT_GE(s.seconds, 0) << s.name;
+      sum += s.seconds;
+      has_effect |= s.name == "effect viscosity";
+      if (s.name.rfind("density", 0) == 0) density = s.seconds;
+      if (s.name.rfind("solver", 0) == 0) remainder = s.seconds;
+    }
+    EXPECT_TRUE(has_effect);
+    // The density passes are their own stage, timed inside the solver's step: the measured parts of the
+    // step (neighbour search, density, effects) fit in it with a remainder (pressure, forces, integration).
+    EXPECT_GT(density, 0) << method;
+    const World<2>& w = sim.world();
+    EXPECT_LT(w.neighbor_search_s + w.density_s + w.effect_s[0], sim.step_times().solver_s) << method;
+    EXPECT_GT(remainder, 0) << method;
+    EXPECT_NEAR(sum, sim.step_times().total(), 1e-9 + 1e-6 * sum);
+    // The steps' wall time is part of the frame's wall time.
+    EXPECT_LE(sim.step_times().total(), acc.wall_s * (1 + 1e-9));
+    const std::string text = format_stage_shares(stages, acc.steps);
+    EXPECT_NE(text.find("effect viscosity"), std::string::npos) << text;
   }
-  EXPECT_TRUE(has_effect);
-  // The density passes are their own stage, timed where every solver computes them.
-  EXPECT_GT(density, 0);
-  EXPECT_EQ(density, sim.world().density_s);
-  EXPECT_NEAR(sum, sim.step_times().total(), 1e-9 + 1e-6 * sum);
-  // The steps' wall time is part of the frame's wall time.
-  EXPECT_LE(sim.step_times().total(), acc.wall_s * (1 + 1e-9));
-  const std::string text = format_stage_shares(stages, acc.steps);
-  EXPECT_NE(text.find("effect viscosity"), std::string::npos) << text;
 }
 
 // End to end through the simulate stage: the stats.csv header on disk.

@@ -56,7 +56,7 @@ inline constexpr Real kMinOmega = Real(0.2);
 /// world.boundary_gradient with the averaged-kernel values of Eq. 17, as
 /// compute_density does, and marks the fluid pairs' averaged factors derived
 /// (fluid_grad_factors), which the effects (viscosity, surface tension) read:
-/// one pass instead of two.
+/// one pass instead of two. Adds its wall time to world.density_s.
 /// terms->dh_drho must be sized to the fluid.
 template <int D>
 void compute_gather_density(World<D>& world, GradHTerms* terms);
