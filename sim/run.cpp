@@ -216,7 +216,7 @@ std::string format_stage_shares(const std::vector<StageTime>& stages, long steps
   std::string text = fmt::format("step time {:.2f} s over {} steps ({:.3f} ms/step):\n", total, steps,
                                  1e3 * total / double(steps));
   for (const StageTime& s : stages)
-    text += fmt::format("  {:<42s} {:6.1f} %  {:9.3f} ms/step\n", s.name, 100 * s.seconds / total,
+    text += fmt::format("  {:<50s} {:6.1f} %  {:9.3f} ms/step\n", s.name, 100 * s.seconds / total,
                         1e3 * s.seconds / double(steps));
   return text;
 }

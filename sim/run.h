@@ -47,8 +47,8 @@ class Simulation;
 
 /// The step time of a simulation by stage: neighbour search, the density
 /// passes, each effect (named "effect <key>"), the rest of the solver step (h
-/// update, pressure, forces, integration), re-sorting, and the safety nets, removal and emitters. The
-/// stages add up to the steps' wall time.
+/// update, pressure, forces, integration), re-sorting, and the safety nets,
+/// removal and emitters. The stages add up to the steps' wall time.
 template <int D>
 std::vector<StageTime> step_stages(const Simulation<D>& sim);
 
