@@ -16,6 +16,9 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(fmt REQUIRED)
 find_package(spdlog REQUIRED)
+# Blosc and zlib: what OpenVDB compresses with; sim/io/vdb_size_check.cpp checks blocks before OpenVDB reads them.
+pkg_check_modules(BLOSC REQUIRED IMPORTED_TARGET blosc)
+find_package(ZLIB REQUIRED)
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 # Debian's libstb.so already holds the implementations: never define STB_*_IMPLEMENTATION.
 pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)

@@ -5,4 +5,4 @@ add_library(vslsph_sim STATIC ${SIM_SOURCES})
 target_include_directories(vslsph_sim PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(vslsph_sim
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX fmt::fmt
-  PRIVATE OpenVDB::openvdb TBB::tbb assimp::assimp)
+  PRIVATE OpenVDB::openvdb TBB::tbb assimp::assimp PkgConfig::BLOSC ZLIB::ZLIB)

@@ -16,7 +16,7 @@
 #include "sim/io/atomic_file.h"
 #include "sim/io/vdb_archive.h"
 #include "sim/io/particle_frame.h"
-#include "sim/io/vdb_header_check.h"
+#include "sim/io/vdb_size_check.h"
 
 namespace vslsph {
 namespace {
@@ -95,7 +95,11 @@ void write_particle_frame_vdb(const std::string& path, const ParticleFrame& fram
 ParticleFrame read_particle_frame_vdb(const std::string& path) {
   init_openvdb();
   if (!std::filesystem::exists(path)) throw std::runtime_error(path + ": no such particle file");
-  check_vdb_header(path);  // OpenVDB allocates from these lengths unchecked
+  // OpenVDB allocates from the file's counts and sizes unchecked.
+  check_vdb_sizes(path, [](const std::string& type) -> std::int64_t {
+    if (type == openvdb::StringMetadata::staticTypeName() || !openvdb::Metadata::isRegisteredType(type)) return -1;
+    return openvdb::Metadata::createMetadata(type)->size();
+  });
   ParticleFrame frame;
   vp::PointDataGrid::Ptr grid;
   openvdb::GridBase::Ptr base;
@@ -104,17 +108,16 @@ ParticleFrame read_particle_frame_vdb(const std::string& path) {
     // No delayed loading (Debian's OpenVDB delays by default): every read of the file, the attribute
     // pages too, happens inside this try, where a corrupt size's bad_alloc or length_error is caught.
     file.open(/*delayLoad=*/false);
+    // Only a VDB Points grid's tree is read: check_vdb_sizes walks those trees, not other grids'.
     for (auto it = file.beginName(); it != file.endName(); ++it) {
-      openvdb::GridBase::Ptr g = file.readGrid(it.gridName());
-      if (g->isType<vp::PointDataGrid>()) {
-        base = g;
-        break;
-      }
+      if (!file.readGridMetadata(it.gridName())->isType<vp::PointDataGrid>()) continue;
+      base = file.readGrid(it.gridName());
+      break;
     }
     file.close();
   } catch (const openvdb::Exception& e) {
     throw std::runtime_error(path + ": cannot read the VDB file: " + e.what());
-  } catch (const std::bad_alloc&) {  // a corrupt compressed-block size (vdb_header_check does not walk the tree)
+  } catch (const std::bad_alloc&) {  // a size check_vdb_sizes lets through that this machine cannot hold
     throw std::runtime_error(path + ": corrupt VDB file: it asks for more memory than the machine has");
   } catch (const std::length_error&) {  // a corrupt count: OpenVDB sizes a std::vector from it (found by fuzzing)
     throw std::runtime_error(path + ": corrupt VDB file: it gives a count larger than any array can hold");
@@ -135,17 +138,24 @@ ParticleFrame read_particle_frame_vdb(const std::string& path) {
                has_neighbors = has("neighbors"), has_id = has("id");
     for (auto leaf = grid->tree().cbeginLeaf(); leaf; ++leaf) {
       leaf->validateOffsets();
-      vp::AttributeHandle<Vec3f> p(leaf->constAttributeArray("P"));
+      // One element per point: with a variable stride a handle indexes up to the array's length
+      // (validateOffsets' bound) in data that may be shorter.
+      auto array = [&](const char* name) -> const vp::AttributeArray& {
+        const vp::AttributeArray& a = leaf->constAttributeArray(name);
+        if (!a.hasConstantStride())
+          throw std::runtime_error(path + ": corrupt VDB file: attribute '" + name + "' has a variable stride");
+        return a;
+      };
+      vp::AttributeHandle<Vec3f> p(array("P"));
       std::unique_ptr<vp::AttributeHandle<Vec3f>> v;
       std::unique_ptr<vp::AttributeHandle<float>> ps, h, rho;
       std::unique_ptr<vp::AttributeHandle<std::int32_t>> nb, id;
-      if (has_v) v = std::make_unique<vp::AttributeHandle<Vec3f>>(leaf->constAttributeArray("v"));
-      if (has_pscale) ps = std::make_unique<vp::AttributeHandle<float>>(leaf->constAttributeArray("pscale"));
-      if (has_h) h = std::make_unique<vp::AttributeHandle<float>>(leaf->constAttributeArray("h"));
-      if (has_density) rho = std::make_unique<vp::AttributeHandle<float>>(leaf->constAttributeArray("density"));
-      if (has_neighbors)
-        nb = std::make_unique<vp::AttributeHandle<std::int32_t>>(leaf->constAttributeArray("neighbors"));
-      if (has_id) id = std::make_unique<vp::AttributeHandle<std::int32_t>>(leaf->constAttributeArray("id"));
+      if (has_v) v = std::make_unique<vp::AttributeHandle<Vec3f>>(array("v"));
+      if (has_pscale) ps = std::make_unique<vp::AttributeHandle<float>>(array("pscale"));
+      if (has_h) h = std::make_unique<vp::AttributeHandle<float>>(array("h"));
+      if (has_density) rho = std::make_unique<vp::AttributeHandle<float>>(array("density"));
+      if (has_neighbors) nb = std::make_unique<vp::AttributeHandle<std::int32_t>>(array("neighbors"));
+      if (has_id) id = std::make_unique<vp::AttributeHandle<std::int32_t>>(array("id"));
       for (auto it = leaf->beginIndexOn(); it; ++it) {
         const openvdb::Vec3d world = grid->transform().indexToWorld(p.get(*it) + it.getCoord().asVec3d());
         frame.position.push_back({float(world.x()), float(world.y()), float(world.z())});
