@@ -87,7 +87,7 @@ TEST(ParticleVdb, LeafWithoutPositionsIsAnErrorNamingTheFile) {
 // renames it).
 TEST(ParticleVdb, PointsWithoutPositionsAreAnErrorNamingTheFile) {
   std::string path;
-  const std::string message = refusal_of("openvdb_points_without_p.vdb", &path);
+  const std::string message = refusal_of("openvdb_points_without_p", &path);
   EXPECT_NE(message.find(path + ": corrupt VDB file: LookupError: Attribute Not Found - P"), std::string::npos)
       << message;
 }
@@ -171,11 +171,11 @@ ParticleFrame random_frame(int n, unsigned seed) {
 // skips, made OpenVDB read everything after it shifted (a 3.75 GB string).
 TEST(ParticleVdb, CraftedArrayAndHeaderFieldsAreRefused) {
   std::string path;
-  std::string message = refusal_of("crafted_constant_stride_0.vdb", &path);
+  std::string message = refusal_of("crafted_constant_stride_0", &path);
   EXPECT_NE(message.find(path + ": corrupt VDB file: grid 'points': an attribute array of constant stride 0"),
             std::string::npos)
       << message;
-  message = refusal_of("crafted_ufxpt16_array_too_short.vdb", &path);
+  message = refusal_of("crafted_ufxpt16_array_too_short", &path);
   EXPECT_NE(message.find(path + ": corrupt VDB file: grid 'points': an attribute array of 10 bytes stored in 0"),
             std::string::npos)
       << message;
@@ -206,15 +206,15 @@ TEST(ParticleVdb, CraftedArrayAndHeaderFieldsAreRefused) {
 // that many bytes before it decompresses anything).
 TEST(ParticleVdb, CraftedTransformsAndMetadataAreRefused) {
   std::string path;
-  std::string message = refusal_of("crafted_level_set_transform_4gb.vdb", &path);
+  std::string message = refusal_of("crafted_level_set_transform_4gb", &path);
   EXPECT_NE(message.find(path + ": corrupt VDB file: grid 'a': the transform's map type of 4026531840 bytes"),
             std::string::npos)
       << message;
-  message = refusal_of("crafted_nested_frustum_map.vdb", &path);
+  message = refusal_of("crafted_nested_frustum_map", &path);
   EXPECT_NE(message.find(path + ": corrupt VDB file: grid 'points': a frustum map inside a frustum map"),
             std::string::npos)
       << message;
-  message = refusal_of("crafted_delayed_load_count.vdb", &path);
+  message = refusal_of("crafted_delayed_load_count", &path);
   EXPECT_NE(message.find(path + ": corrupt VDB file: the file's metadata: delayed-load metadata for 268435456 leaves"),
             std::string::npos)
       << message;
@@ -229,7 +229,7 @@ TEST(ParticleVdb, CraftedTransformsAndMetadataAreRefused) {
 TEST(ParticleVdb, FilesOpenVdbWritesReadBack) {
   for (const char* compression : {"none", "zip", "active_mask", "zip_active_mask", "blosc", "blosc_active_mask"}) {
     const std::string path =
-        std::string(VSLSPH_SOURCE_DIR) + "/tests/reliability/data/openvdb_points_" + compression + ".vdb";
+        std::string(VSLSPH_SOURCE_DIR) + "/tests/reliability/data/openvdb_points_" + compression;
     const ParticleFrame f = read_particle_frame_vdb(path);
     ASSERT_EQ(f.size(), 40u) << path;
     ASSERT_EQ(f.id.size(), 40u) << path;

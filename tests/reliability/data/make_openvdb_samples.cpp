@@ -1,10 +1,11 @@
-// Writes the openvdb_points_*.vdb samples beside it with OpenVDB 10 itself, so
+// Writes the openvdb_points_* samples (.vdb files, named without the extension as the other inputs
+// here) beside it with OpenVDB 10 itself, so
 // that ParticleVdb.FilesOpenVdbWritesReadBack can check the size walk
 // (sim/io/vdb_size_check.cpp) against what OpenVDB writes, not only against
 // our own writer: every compression setting, attributes with the truncating
 // and fixed-point codecs, a uniform, a group and a transient attribute, and a
 // small level set with an instance of it beside the points; and the points
-// with "P" renamed (openvdb_points_without_p.vdb). Not built by
+// with "P" renamed (openvdb_points_without_p). Not built by
 // CMake; from tests/reliability/data:
 //   g++ -std=c++17 -O1 make_openvdb_samples.cpp -o /tmp/make_openvdb_samples -lopenvdb -ltbb \
 //       -l:libImath-3_1.so.29 -lboost_iostreams && /tmp/make_openvdb_samples
@@ -64,7 +65,7 @@ int main() {
                   {"blosc", openvdb::io::COMPRESS_BLOSC},
                   {"blosc_active_mask", openvdb::io::COMPRESS_BLOSC | openvdb::io::COMPRESS_ACTIVE_MASK}};
   for (const auto& s : settings) {
-    const std::string path = std::string("openvdb_points_") + s.name + ".vdb";
+    const std::string path = std::string("openvdb_points_") + s.name;
     openvdb::io::File file(path);
     file.setCompression(s.compression);
     file.write(openvdb::GridPtrVec{sphere, instance, points});
@@ -73,7 +74,7 @@ int main() {
   // The same points without "P" (renamed): a frame the reader must refuse, naming the file.
   auto renamed = points->deepCopy();
   vp::renameAttributes(renamed->tree(), {"P"}, {"position"});
-  openvdb::io::File("openvdb_points_without_p.vdb").write(openvdb::GridPtrVec{renamed});
-  std::printf("openvdb_points_without_p.vdb\n");
+  openvdb::io::File("openvdb_points_without_p").write(openvdb::GridPtrVec{renamed});
+  std::printf("openvdb_points_without_p\n");
   return 0;
 }
