@@ -66,7 +66,8 @@ int run(int argc, char** argv) {
   add("viscosity xsph eps 0.05", "viscosity", R"({"model": "xsph", "epsilon": 0.05})");
   add("viscosity weiler2018 nu 1e-4", "viscosity", R"({"model": "weiler2018", "nu": 1e-4})");
   add("viscosity weiler2018 nu 0.1", "viscosity", R"({"model": "weiler2018", "nu": 0.1})");
-  add("surface_tension gamma 0.5", "surface_tension", R"({"gamma": 0.5})");
+  add("surface_tension akinci2013 gamma 0.5", "surface_tension", R"({"gamma": 0.5})");
+  add("surface_tension csf sigma 0.0728", "surface_tension", R"({"model": "csf", "sigma": 0.0728})");
   add("drag (defaults)", "drag", "{}");
   add("vorticity eps 0.02", "vorticity", R"({"epsilon": 0.02})");
   for (Variant& v : variants) {
@@ -100,13 +101,13 @@ int run(int argc, char** argv) {
   const double none_ms = 1e3 * variants[0].step_s / double(variants[0].steps);
   std::printf("scene %s, %zu particles, solver %s, %d rounds x %d steps per variant, interleaved\n", path.c_str(),
               variants[0].sim->world().fluid.size(), base.solver.method.c_str(), rounds, steps);
-  std::printf("%-30s %9s %9s %9s %12s %9s %9s\n", "variant", "ms/step", "min", "max", "effect ms", "share",
+  std::printf("%-38s %9s %9s %9s %12s %9s %9s\n", "variant", "ms/step", "min", "max", "effect ms", "share",
               "vs none");
   for (const Variant& v : variants) {
     double lo = v.round_ms[0], hi = v.round_ms[0];
     for (double m : v.round_ms) lo = std::min(lo, m), hi = std::max(hi, m);
     const double ms = 1e3 * v.step_s / double(v.steps), effect_ms = 1e3 * v.effect_s / double(v.steps);
-    std::printf("%-30s %9.3f %9.3f %9.3f %12.3f %8.1f%% %9.3f", v.label.c_str(), ms, lo, hi, effect_ms,
+    std::printf("%-38s %9.3f %9.3f %9.3f %12.3f %8.1f%% %9.3f", v.label.c_str(), ms, lo, hi, effect_ms,
                 100 * effect_ms / ms, ms / none_ms);
     if (v.cg_iterations >= 0)
       std::printf("  (CG %.1f iterations/step over %llu steps)", double(v.cg_iterations) / double(v.sim->world().step),

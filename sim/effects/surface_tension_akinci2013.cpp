@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
+
+#include "sim/effects/surface_tension_csf.h"
 
 namespace vslsph {
 
@@ -90,6 +93,8 @@ void SurfaceTensionAkinci2013<D>::add_acceleration(World<D>& w) {
 
 template <int D>
 std::unique_ptr<Effect<D>> make_surface_tension(JsonObject& params, const Scene&) {
+  const std::string model = params.choice("model", "akinci2013", {"akinci2013", "csf"});
+  if (model == "csf") return make_surface_tension_csf<D>(params);
   const Real gamma = params.required_positive("gamma");
   const Real beta = params.positive("beta", 0, true);
   return std::make_unique<SurfaceTensionAkinci2013<D>>(gamma, beta);

@@ -127,6 +127,7 @@ TEST(EffectRegistry, EachEffectAloneGetsItsColumn) {
            {R"({"viscosity": {"model": "xsph"}})", "viscosity"},
            {R"({"vorticity": {"model": "confinement", "epsilon": 0.01}})", "vorticity"},
            {R"({"surface_tension": {"gamma": 0.1}})", "surface_tension"},
+           {R"({"surface_tension": {"model": "csf", "sigma": 0.0728}})", "surface_tension"},
            {R"({"drag": {}})", "drag"}}) {
     Simulation<2> sim(parse_scene(tank_2d(effects), "tank.json"));
     ASSERT_EQ(sim.world().effects.size(), 1u) << effects;
@@ -148,7 +149,11 @@ TEST(EffectRegistry, BadParametersNameTheField) {
            {R"({"viscosity": {"model": "implicit"}})", "effects.viscosity.model"},
            {R"({"vorticity": {}})", "effects.vorticity.epsilon"},
            {R"({"vorticity": {"epsilon": -1}})", "effects.vorticity.epsilon"},
-           {R"({"vorticity": {"model": "micropolar", "epsilon": 1}})", "effects.vorticity.model"}}) {
+           {R"({"vorticity": {"model": "micropolar", "epsilon": 1}})", "effects.vorticity.model"},
+           {R"({"surface_tension": {"model": "csf"}})", "effects.surface_tension.sigma"},
+           {R"({"surface_tension": {"model": "csf", "sigma": 0}})", "effects.surface_tension.sigma"},
+           {R"({"surface_tension": {"model": "csf", "sigma": 0.07, "gamma": 0.5}})", "effects.surface_tension.gamma"},
+           {R"({"surface_tension": {"model": "brackbill", "sigma": 0.07}})", "effects.surface_tension.model"}}) {
     try {
       Simulation<2> sim(parse_scene(tank_2d(effects), "tank.json"));
       ADD_FAILURE() << effects << " was accepted";

@@ -155,19 +155,19 @@ void expect_relaxes(const std::vector<double>& m, double initial, double final_m
   std::printf("%s: %s\n", what.c_str(), join(m).c_str());
 }
 
-// 40 x 40 particles (0.1 m, r = 2.5 mm) for 1 s under DFSPH with nu = 2e-4 m^2/s.
+// 20 x 20 particles (0.1 m, r = 2.5 mm) for 1 s under DFSPH with nu = 2e-4 m^2/s.
 TEST(SurfaceTensionAkinci2013, SquareRelaxesTowardDisc2D) {
   const Scene scene = parse_scene(blob_scene(2, 0.1, 0.0025, 0.5, 1.0, R"({"method": "dfsph"})"), "square.json");
   // Hull quotient P^2 / (4 pi A): 4/pi for the square, 1 for a disc (a disc of
-  // 1600 particle centres measures about 1.03: its hull is a polygon).
+  // 400 particle centres measures about 1.03: its hull is a polygon).
   expect_relaxes(relax<2>(scene, 10, true), 4 / kPi, 1.05, 0.01, "2D hull quotient");
   expect_relaxes(relax<2>(scene, 10, false), kPi / 3, 1.01, 0.005, "2D gyration ratio");
 }
 
-// 20^3 particles (0.05 m, r = 2.5 mm) for 0.5 s.
+// 10^3 particles (0.05 m, r = 2.5 mm) for 0.5 s.
 TEST(SurfaceTensionAkinci2013, CubeRelaxesTowardSphere3D) {
   const Scene scene = parse_scene(blob_scene(3, 0.05, 0.0025, 0.5, 0.5, R"({"method": "dfsph"})"), "cube.json");
-  // A cube of 20^3 particle centres: 1.072 (1.083 for the solid cube less the half-spacing rim).
+  // A cube of 10^3 particle centres: 1.072 (1.083 for the solid cube less the half-spacing rim).
   expect_relaxes(relax<3>(scene, 10, false), 1.072, 1.01, 0.005, "3D gyration ratio");
 }
 
@@ -339,7 +339,7 @@ Drop oscillate_drop(double edge, double expected_period, double speed_of_sound =
 }
 
 // Why the test below fails: a diagnostic, not a check (it prints; docs/scene-format.md quotes it). For
-// drops of 16^2 to 64^2 particles it prints the period of a 3 % squeeze, the surface tension sigma_T that
+// drops of 8^2 to 32^2 particles it prints the period of a 3 % squeeze, the surface tension sigma_T that
 // Rayleigh's law would need for it, the time-averaged mechanical pressure p_cut across the centre (a
 // liquid's is Laplace's sigma / R) with its parts and the mean WCSPH pressure within R/2 (p_eos_in), and how
 // much of a 10 % squeeze's anisotropy is left over the last quarter of the window of 5 guessed periods (a
@@ -363,13 +363,14 @@ TEST(SurfaceTensionAkinci2013, DISABLED_DropIsElasticNotCapillary2D) {
 }
 
 // Fails (docs/scene-format.md): the drops oscillate, but their periods scale about as R^1.06 here (R^0.85
-// over 24^2-40^2 in the diagnostic above), not Rayleigh's R^1.5, and the diagnostic above shows why: under this model a drop is not a capillary liquid
-// (its centre carries far less than Laplace's pressure, and a squeeze leaves a lasting set). Disabled until
-// a surface tension model without bulk cohesion exists; run with
-// --gtest_also_run_disabled_tests --gtest_filter='*Rayleigh*'.
+// over 12^2-20^2 in the diagnostic above), not Rayleigh's R^1.5, and the diagnostic above shows why: under this model a drop is not a capillary liquid
+// (its centre carries far less than Laplace's pressure, and a squeeze leaves a lasting set). Kept disabled
+// as the record of that: the model without bulk cohesion, "model": "csf", passes the same check
+// (tests/effects/surface_tension_csf_test.cpp). Run with
+// --gtest_also_run_disabled_tests --gtest_filter='SurfaceTensionAkinci2013.*Rayleigh*'.
 TEST(SurfaceTensionAkinci2013, DISABLED_DropletOscillatesAtRayleighsPeriod2D) {
   const double c = std::getenv("VSLSPH_DROP_C") ? std::atof(std::getenv("VSLSPH_DROP_C")) : 3.0;  // m/s
-  // 40 x 40 and 24 x 24 particles; 0.5 s is a first guess of the period, for the sampling only.
+  // 20 x 20 and 12 x 12 particles; 0.5 s is a first guess of the period, for the sampling only.
   const Drop big = oscillate_drop(0.1, 0.5, c), small = oscillate_drop(0.06, 0.5 * std::pow(0.6, 1.5), c);
   const double sigma = (big.p_in - small.p_in) / (1 / big.radius - 1 / small.radius);
   ASSERT_GT(sigma, 0) << "the smaller drop's pressure is not higher: p " << big.p_in << ", " << small.p_in;
