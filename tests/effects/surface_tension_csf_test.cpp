@@ -19,17 +19,19 @@ namespace {
 
 constexpr double kRho0 = 1000;  // kg/m^D
 
+constexpr const char* kWcsph = R"({"method": "wcsph", "speed_of_sound": 3})";
+
 /// A cube (square) of `edge` m of r = 2.5 mm particles without gravity or
-/// walls, under WCSPH (c = 3 m/s), the CSF surface tension `sigma` (N/m, 2D:
-/// N) and the standard viscosity `nu` (m^2/s).
-std::string drop_scene(int dim, double edge, double sigma, double nu) {
+/// walls, under `solver` (default WCSPH, c = 3 m/s), the CSF surface tension
+/// `sigma` (N/m, 2D: N) and the standard viscosity `nu` (m^2/s).
+std::string drop_scene(int dim, double edge, double sigma, double nu, const std::string& solver = kWcsph) {
   const bool d2 = dim == 2;
   const std::string e = std::to_string(edge);
   return R"({"dimension": )" + std::to_string(dim) + R"(, "particle_radius": 0.0025, "gravity": )" +
          (d2 ? "[0, 0]" : "[0, 0, 0]") + R"(, "domain": {"min": )" + (d2 ? "[-1, -1]" : "[-1, -1, -1]") +
          R"(, "max": )" + (d2 ? "[1, 1]" : "[1, 1, 1]") + R"(, "walls": false}, "fluid": [{"box": {"min": )" +
          (d2 ? "[0, 0]" : "[0, 0, 0]") + R"(, "max": )" + (d2 ? "[" + e + ", " + e + "]" : "[" + e + ", " + e + ", " + e + "]") +
-         R"(}}], "time": {"end": 100, "fps": 20, "dt_max": 0.001}, "solver": {"method": "wcsph", "speed_of_sound": 3})" +
+         R"(}}], "time": {"end": 100, "fps": 20, "dt_max": 0.001}, "solver": )" + solver +
          R"(, "effects": {"surface_tension": {"model": "csf", "sigma": )" + std::to_string(sigma) +
          R"(}, "viscosity": {"nu": )" + std::to_string(nu) + "}}}";
 }
@@ -66,7 +68,8 @@ struct Drop {
   Scene scene;
   Simulation<D> sim;
   FrameAccumulator acc;
-  Drop(double edge, double sigma, double nu) : scene(parse_scene(drop_scene(D, edge, sigma, nu), "drop.json")), sim(scene) {
+  Drop(double edge, double sigma, double nu, const std::string& solver = kWcsph)
+      : scene(parse_scene(drop_scene(D, edge, sigma, nu, solver), "drop.json")), sim(scene) {
     World<D>& w = sim.world();
     std::vector<char> keep(w.fluid.size());
     for (std::size_t i = 0; i < keep.size(); ++i)
@@ -145,8 +148,8 @@ struct Oscillation {
 };
 
 template <int D>
-Oscillation oscillate(double edge, double sigma, double nu) {
-  Drop<D> drop(edge, sigma, nu);
+Oscillation oscillate(double edge, double sigma, double nu, const std::string& solver) {
+  Drop<D> drop(edge, sigma, nu, solver);
   World<D>& w = drop.world();
   Oscillation o;
   o.radius = drop_radius(w);
@@ -180,30 +183,43 @@ Oscillation oscillate(double edge, double sigma, double nu) {
   if (changes.size() >= 3) o.period = 2 * (changes.back() - changes.front()) / double(changes.size() - 1);
   const Vec<D> end = centre(w);
   for (const Vec<D>& x : w.fluid.x) o.farthest = std::max(o.farthest, (x - end).norm());
-  std::printf("%dD drop R %.4f m (%zu particles): period %.4f s, Rayleigh %.4f s, ratio %.3f; anisotropy peak %.3g, "
+  std::printf("%s: %dD drop R %.4f m (%zu particles): period %.4f s, Rayleigh %.4f s, ratio %.3f; anisotropy peak %.3g, "
               "last quarter %.3g m^2; farthest particle %.3f R\n",
-              D, o.radius, w.fluid.size(), o.period, o.rayleigh, o.period / o.rayleigh, o.peak, o.late,
+              solver.c_str(), D, o.radius, w.fluid.size(), o.period, o.rayleigh, o.period / o.rayleigh, o.peak, o.late,
               o.farthest / o.radius);
   return o;
 }
 
+/// `decay`: the largest last-quarter anisotropy allowed, as a fraction of the peak.
 template <int D>
-void expect_rayleigh(double big_edge, double small_edge, double sigma) {
-  const Oscillation big = oscillate<D>(big_edge, sigma, 1e-3), small = oscillate<D>(small_edge, sigma, 1e-3);
+void expect_rayleigh(double big_edge, double small_edge, double sigma, const std::string& solver = kWcsph,
+                     double decay = 0.15) {
+  const Oscillation big = oscillate<D>(big_edge, sigma, 1e-3, solver),
+                    small = oscillate<D>(small_edge, sigma, 1e-3, solver);
   for (const Oscillation& o : {big, small}) {
-    ASSERT_GT(o.period, 0) << "R " << o.radius << " m: no oscillation seen";
-    EXPECT_NEAR(o.period / o.rayleigh, 1, 0.2) << "R " << o.radius << " m";
-    EXPECT_LT(o.late, 0.15 * o.peak) << "R " << o.radius << " m: the oscillation did not decay";
+    ASSERT_GT(o.period, 0) << solver << ", R " << o.radius << " m: no oscillation seen";
+    EXPECT_NEAR(o.period / o.rayleigh, 1, 0.2) << solver << ", R " << o.radius << " m";
+    EXPECT_LT(o.late, decay * o.peak) << solver << ", R " << o.radius << " m: the oscillation did not decay";
     EXPECT_LT(o.farthest, 1.2 * o.radius) << "R " << o.radius << " m: a particle left the drop";
   }
   // Rayleigh's law: T ~ R^1.5.
   const double ratio = big.period / small.period, expected = std::pow(big.radius / small.radius, 1.5);
   std::printf("period ratio %.3f, Rayleigh's (R1 / R2)^1.5 %.3f\n", ratio, expected);
-  EXPECT_NEAR(ratio / expected, 1, 0.1);
+  EXPECT_NEAR(ratio / expected, 1, 0.1) << solver;
 }
 
 // Disc radii 10 and 6 spacings (316 and 112 particles), sigma 2 N, nu 1e-3 m^2/s.
 TEST(SurfaceTensionCsf, DropletOscillatesAtRayleighsPeriod2D) { expect_rayleigh<2>(0.1, 0.06, 2); }
+
+// The same drops under the four other solvers (measured 2026-12-25: periods 0.94-1.03 of Rayleigh's, VSLSPH
+// with its variable h). The decay bound is the WCSPH test's 0.15 for all but DFSPH, whose bigger drop keeps
+// 0.159 of its peak in the last quarter (less damping than WCSPH's 0.074): 0.3 there, still a decaying ring.
+TEST(SurfaceTensionCsf, DropletOscillatesAtRayleighsPeriodUnderEverySolver2D) {
+  expect_rayleigh<2>(0.1, 0.06, 2, R"({"method": "vslsph", "speed_of_sound": 3})");
+  expect_rayleigh<2>(0.1, 0.06, 2, R"({"method": "dfsph"})", 0.3);
+  expect_rayleigh<2>(0.1, 0.06, 2, R"({"method": "iisph"})");
+  expect_rayleigh<2>(0.1, 0.06, 2, R"({"method": "pcisph"})");
+}
 
 // Ball radii 9 and 7 spacings (3112 and 1472 particles); one of 5 spacings
 // (552) oscillated at 2.5 times Rayleigh's period: too few particles.
