@@ -44,7 +44,6 @@ void SurfaceTensionCsf<D>::add_acceleration(World<D>& w) {
   has_fit_.resize(f.size());
   fitted_.resize(f.size());
   curvature_.resize(f.size());
-  const bool walls = w.boundary_gradient.size() == f.size();
   // The colour gradient, the surface and its raw outward normals. A particle
   // pressed against a wall can get a wall term larger than the fluid's
   // deficit, pointing g into the wall: that is no free surface.
@@ -55,7 +54,7 @@ void SurfaceTensionCsf<D>::add_acceleration(World<D>& w) {
       const Index j = nb.index[e];
       fluid += (f.mass[j] / f.rho[j] * factor[e]) * (f.x[i] - f.x[j]);
     }
-    const Vec<D> g = walls ? Vec<D>(fluid + w.boundary_gradient[i]) : fluid;
+    const Vec<D> g = fluid + w.boundary_gradient[i];  // zero without walls
     gradient_[i] = g;
     const bool beside_wall = w.boundary_neighbors.count(i) > 0;
     const bool surface = g.norm() * f.h[i] > kSurfaceThreshold + (beside_wall ? kWallMargin : 0) && g.dot(fluid) > 0;

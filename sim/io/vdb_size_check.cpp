@@ -70,6 +70,13 @@ constexpr std::uint32_t kCompressZip = 0x1, kCompressActiveMask = 0x2, kCompress
 constexpr std::uint64_t kMaxBloscExpansion = 4096;
 constexpr std::uint32_t kBloscPadBytes = 128;  // points/StreamCompression.h
 
+/// The bytes blosc 1 reads first in a compressed block: nbytes (the data once
+/// decompressed, what OpenVDB sizes its buffer from) and cbytes (the block's
+/// own length, which blosc trusts while it reads the block).
+struct BloscHeader {
+  std::uint32_t nbytes, cbytes;
+};
+
 class Walker {
  public:
   Walker(const std::string& path, const MappedFile& file) : path_(path), data_(file.data()), size_(file.size()) {}
@@ -111,6 +118,17 @@ class Walker {
     return std::string(reinterpret_cast<const char*>(p), n);
   }
   void skip_string(const char* what) { skip(get<std::uint32_t>(what), what); }
+  /// The header of a blosc block of block_bytes at `block`, whose cbytes must
+  /// lie within the block.
+  BloscHeader blosc_header(const unsigned char* block, std::uint64_t block_bytes, const std::string& what) const {
+    if (block_bytes < 16) corrupt(what + ": a blosc block of " + std::to_string(block_bytes) + " bytes");
+    BloscHeader h;
+    std::memcpy(&h.nbytes, block + 4, 4);
+    std::memcpy(&h.cbytes, block + 12, 4);
+    if (h.cbytes > block_bytes)
+      corrupt(what + ": a blosc block of " + std::to_string(block_bytes) + " bytes claims " + std::to_string(h.cbytes));
+    return h;
+  }
   /// A MetaMap (MetaMap::readMeta): count, then (name, type name, uint32
   /// size + value) each. A registered type of fixed size is read at its size,
   /// whatever the size field says, so the two must agree for the walk to stay
@@ -160,14 +178,11 @@ class Walker {
       const std::uint64_t bytes = stored > 0 ? stored : raw;
       if (bytes > n - at) corrupt(name + " of " + std::to_string(bytes) + " bytes in " + std::to_string(n - at));
       if (stored > 0) {  // OpenVDB reserves from nbytes and decompresses count elements into it
-        std::uint32_t nbytes, cbytes;
-        if (stored < 16) corrupt(name + ": a blosc block of " + std::to_string(stored) + " bytes");
-        std::memcpy(&nbytes, value + at + 4, 4);
-        std::memcpy(&cbytes, value + at + 12, 4);
-        const bool padded = nbytes == kBloscPadBytes && raw <= kBloscPadBytes;  // short data is padded to 128
-        if (cbytes > stored || (nbytes != raw && !padded) || nbytes > kMaxBloscExpansion * stored)
-          corrupt(name + ": a blosc block of " + std::to_string(stored) + " bytes claims " + std::to_string(cbytes) +
-                  " decompressing to " + std::to_string(nbytes) + ", expected " + std::to_string(raw));
+        const BloscHeader h = blosc_header(value + at, stored, name);
+        const bool padded = h.nbytes == kBloscPadBytes && raw <= kBloscPadBytes;  // short data is padded to 128
+        if ((h.nbytes != raw && !padded) || h.nbytes > kMaxBloscExpansion * stored)
+          corrupt(name + ": a blosc block of " + std::to_string(stored) + " bytes decompressing to " +
+                  std::to_string(h.nbytes) + ", expected " + std::to_string(raw));
       }
       at += bytes;
     }
@@ -177,13 +192,6 @@ class Walker {
   const unsigned char* data_;
   std::uint64_t size_;
   std::uint64_t pos_ = 0;
-};
-
-/// The bytes blosc 1 reads first in a compressed block: nbytes (the data once
-/// decompressed, what OpenVDB sizes its buffer from) and cbytes (the block's
-/// own length, which blosc trusts while it reads the block).
-struct BloscHeader {
-  std::uint32_t nbytes, cbytes;
 };
 
 /// Bytes of one stored element of an attribute array of this value type and
@@ -300,7 +308,7 @@ class PointTreeWalk {
       } else {
         const std::string what = "a leaf's voxel data";
         // OpenVDB allocates nbytes + 16 before it compares nbytes with the 2048 it expects.
-        const BloscHeader h = blosc_header(w_.bytes(stored, what), stored, what);
+        const BloscHeader h = w_.blosc_header(w_.bytes(stored, what), stored, what);
         if (h.nbytes > 0xFFFF) w_.corrupt(what + " decompressing to " + std::to_string(h.nbytes) + " bytes");
       }
     }
@@ -392,7 +400,7 @@ class PointTreeWalk {
       scratch_.resize(bytes);
       bool whole;
       if (compression_ & kCompressBlosc) {
-        blosc_header(block, std::uint64_t(stored), what);
+        w_.blosc_header(block, std::uint64_t(stored), what);
         whole = blosc_decompress_ctx(block, scratch_.data(), bytes, 1) == int(bytes);
       } else {
         uLongf n = uLongf(bytes);
@@ -430,17 +438,6 @@ class PointTreeWalk {
     }
     w_.meta_map("an attribute descriptor's metadata", metadata_bytes_);
     return element;
-  }
-
-  BloscHeader blosc_header(const unsigned char* block, std::uint64_t block_bytes, const std::string& what) {
-    if (block_bytes < 16) w_.corrupt(what + ": a blosc block of " + std::to_string(block_bytes) + " bytes");
-    BloscHeader h;
-    std::memcpy(&h.nbytes, block + 4, 4);
-    std::memcpy(&h.cbytes, block + 12, 4);
-    if (h.cbytes > block_bytes)
-      w_.corrupt(what + ": a blosc block of " + std::to_string(block_bytes) + " bytes claims " +
-                 std::to_string(h.cbytes));
-    return h;
   }
 
   /// Pass 2 + a: the page headers of attribute a's paged arrays
@@ -486,7 +483,7 @@ class PointTreeWalk {
           if (p.stored > 0) {
             // OpenVDB sizes the page from nbytes, and its arrays' copies from the page's header. A page
             // under 128 bytes was padded to 128 before it was compressed (BLOSC_PAD_BYTES).
-            const BloscHeader h = blosc_header(block, std::uint64_t(p.stored), what);
+            const BloscHeader h = w_.blosc_header(block, std::uint64_t(p.stored), what);
             if (h.nbytes < p.bytes || h.nbytes > std::max<std::uint32_t>(p.bytes, kBloscPadBytes))
               w_.corrupt(what + " decompressing to " + std::to_string(h.nbytes) + " bytes, its header says " +
                          std::to_string(p.bytes));
@@ -500,7 +497,7 @@ class PointTreeWalk {
         const std::string what = "an attribute array";
         const unsigned char* block = w_.bytes(x.bytes, what);
         if (compressed == 1) {  // OpenVDB allocates nbytes + 16, then compares nbytes with the array's size
-          const BloscHeader h = blosc_header(block, x.bytes, what);
+          const BloscHeader h = w_.blosc_header(block, x.bytes, what);
           if (h.nbytes > kMaxBloscExpansion * x.bytes)
             w_.corrupt(what + " of " + std::to_string(x.bytes) + " bytes decompressing to " +
                        std::to_string(h.nbytes));
