@@ -5,9 +5,10 @@
 //     particle that lost its neighbours). Issue 14: with a query reach of
 //     max(h_i, max_j h_j) this one particle made every query scan ~2x more.
 // Each is timed as an exact search (no skin) and as a candidate search with
-// the skin 0.15 h_max that update_neighbors uses. Only the search is timed,
-// not the grid build. Counters: particles, nbrs_per_particle (entries of the
-// lists per particle), ns_per_particle.
+// one margin of 0.15 h_max for every pair (update_neighbors' former single
+// skin; it now gives each particle a skin of its own, at most 0.1 h_max).
+// Only the search is timed, not the grid build. Counters: particles,
+// nbrs_per_particle (entries of the lists per particle), ns_per_particle.
 //
 //   neighbor_bench [Google Benchmark flags]
 #include <benchmark/benchmark.h>

@@ -79,7 +79,7 @@ void run_method(benchmark::State& state, const Scene& scene, const std::string& 
       const auto& wr = sim.world();
       fluid_pairs += double(wr.fluid_neighbors.total());
       boundary_pairs += double(wr.boundary_neighbors.total());
-      if (wr.candidates.skin > 0) {
+      if (!wr.candidates.skin.empty()) {
         candidate_pairs += double(wr.candidates.fluid.total() + wr.candidates.boundary.total());
         exact_on_candidate_steps += double(wr.fluid_neighbors.total() + wr.boundary_neighbors.total());
       }

@@ -10,10 +10,16 @@
 namespace vslsph {
 
 template <int D>
-void CellGrid<D>::build(const VecArray<D>& x, const std::vector<Real>& h, Real min_cell_size) {
+void CellGrid<D>::build(const VecArray<D>& x, const std::vector<Real>& h, Real min_cell_size,
+                        const std::vector<Real>* skin) {
   const std::size_t n = x.size();
   sorted_.resize(n);
   hs_.resize(n);
+  if (skin)
+    ss_.resize(n);
+  else
+    ss_ = std::vector<Real>();
+  max_skin_ = 0;
   for (auto& p : ps_) p.resize(n);
   cell_of_.resize(n);
   max_h_ = 0;
@@ -68,14 +74,21 @@ void CellGrid<D>::build(const VecArray<D>& x, const std::vector<Real>& h, Real m
   // Stable scatter: within a cell, particles keep their storage order.
   fill_.assign(cell_start_.begin(), cell_start_.end() - 1);
   for (std::size_t i = 0; i < n; ++i) sorted_[fill_[cell_of_[i]]++] = Index(i);
-#pragma omp parallel for schedule(static)
+  Real max_skin = 0;
+#pragma omp parallel for schedule(static) reduction(max : max_skin)
   for (std::size_t k = 0; k < n; ++k) {
     hs_[k] = h[sorted_[k]];
     for (int d = 0; d < D; ++d) ps_[d][k] = x[sorted_[k]][d];
+    if (skin) {
+      ss_[k] = (*skin)[sorted_[k]];
+      max_skin = std::max(max_skin, ss_[k]);
+    }
   }
+  max_skin_ = max_skin;
   // near_max_h_: the largest h per cell, then dilated by a separable max
   // filter over +-R cells per axis, R covering max h plus a margin of up to
-  // 0.25 max h (the skin of update_neighbors is 0.15 max h).
+  // 0.25 max h (a candidate pair's margin s_i + s_j in update_neighbors is at
+  // most 0.2 max h).
   // With one h for every point the table would hold max h wherever a point can
   // reach: skip it (a negative near_margin_ sends every query to max_h_). The
   // lists are the same, since only the per-point test decides membership.
@@ -151,7 +164,7 @@ template <int D>
 std::size_t CellGrid<D>::heap_bytes() const {
   std::size_t bytes = vslsph::heap_bytes(cell_start_) + vslsph::heap_bytes(near_max_h_) +
                       vslsph::heap_bytes(dilate_scratch_) + vslsph::heap_bytes(fill_) + vslsph::heap_bytes(sorted_) +
-                      vslsph::heap_bytes(cell_of_) + vslsph::heap_bytes(hs_);
+                      vslsph::heap_bytes(cell_of_) + vslsph::heap_bytes(hs_) + vslsph::heap_bytes(ss_);
   for (const auto& p : ps_) bytes += vslsph::heap_bytes(p);
   return bytes;
 }
@@ -283,11 +296,14 @@ constexpr Index kNoPoint = ~Index(0);
 template <int D>
 void NeighborSearch<D>::find_with_exact(const VecArray<D>& xa, const std::vector<Real>& ha,
                                         const CellGrid<D>& grid_b, const std::vector<Real>& hb, bool same_set,
-                                        Real margin, NeighborLists* candidates, NeighborLists* exact) {
+                                        Real margin, NeighborLists* candidates, NeighborLists* exact,
+                                        const std::vector<Real>* skin_a) {
   // hb is the radii grid_b was built from; the grid's sorted copy of them is read.
   NeighborLists* const outs[2] = {candidates, exact};
+  const Real* const skin = skin_a ? skin_a->data() : nullptr;
   build_lists(xa.size(), &thread_buffers_, outs, [&](std::size_t i, ListBuffer* buf) {
-    grid_b.gather(xa[i], ha[i], margin, same_set ? Index(i) : kNoPoint, &buf[0], &buf[1]);
+    grid_b.gather(xa[i], ha[i], skin ? margin + skin[i] : margin, same_set ? Index(i) : kNoPoint, &buf[0],
+                  &buf[1]);
   });
 }
 

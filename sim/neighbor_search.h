@@ -12,6 +12,10 @@
 // one particle with a large h widens only the queries near it (issue 14),
 // not every query of the set.
 //
+// Verlet candidate lists carry a skin per particle (update_neighbors sizes it
+// by the particle's own motion): a grid built with skins s lists j for a query
+// of radius r and skin s_i when |x - x_j| < max(r, h_j) + s_i + s_j.
+//
 // Lists are stored as CSR (offsets + indices), built in one parallel pass with
 // per-thread buffers; the order is deterministic for a fixed thread count.
 
@@ -83,9 +87,12 @@ struct alignas(64) ListBuffer {
 template <int D>
 class CellGrid {
  public:
-  /// Sorts x into cells of edge max(min_cell_size, max h / 2). Throws
-  /// std::runtime_error if a position is not finite.
-  void build(const VecArray<D>& x, const std::vector<Real>& h, Real min_cell_size = 0);
+  /// Sorts x into cells of edge max(min_cell_size, max h / 2). With `skin`
+  /// (m, one per point, each >= 0) every query's reach grows by the skin of
+  /// the point tested (see for_each_near). Throws std::runtime_error if a
+  /// position is not finite.
+  void build(const VecArray<D>& x, const std::vector<Real>& h, Real min_cell_size = 0,
+             const std::vector<Real>* skin = nullptr);
 
   std::size_t size() const { return sorted_.size(); }
   Real cell_size() const { return cell_size_; }
@@ -96,17 +103,26 @@ class CellGrid {
   std::size_t heap_bytes() const;
 
   /// Calls visit(j, x - x_j, |x - x_j|^2) for every point j with
-  /// |x - x_j| < max(r, h_j) + margin.
+  /// |x - x_j| < max(r, h_j) + margin + s_j, s_j the point's skin (0 unless
+  /// the grid was built with skins).
   template <typename Visit>
   void for_each_near(const Vec<D>& x, Real r, Visit&& visit, Real margin = 0) const;
 
-  /// Appends to `out` every point j != skip with |x - x_j| < max(r, h_j) + margin,
+  /// Appends to `out` every point j != skip with |x - x_j| < max(r, h_j) + margin + s_j,
   /// in for_each_near's order, and, when `exact` is given, to it those with
   /// |x - x_j| < max(r, h_j): the same entries as for_each_near, with the
   /// same arithmetic, written without a branch per candidate.
-  void gather(const Vec<D>& x, Real r, Real margin, Index skip, ListBuffer* out, ListBuffer* exact) const;
+  void gather(const Vec<D>& x, Real r, Real margin, Index skip, ListBuffer* out, ListBuffer* exact) const {
+    if (ss_.empty())
+      gather_rows<false>(x, r, margin, skip, out, exact);
+    else
+      gather_rows<true>(x, r, margin, skip, out, exact);
+  }
 
  private:
+  template <bool kSkins>
+  void gather_rows(const Vec<D>& x, Real r, Real margin, Index skip, ListBuffer* out, ListBuffer* exact) const;
+
   /// out[c] = the largest in[c'] over the cells c' within `reach` cells of c
   /// along one axis (of `dim` cells, `stride` apart in the table); in != out.
   static void dilate_along_axis(const float* in, float* out, std::size_t cells, std::size_t stride,
@@ -130,10 +146,12 @@ class CellGrid {
   std::vector<float> near_max_h_;
   std::vector<float> dilate_scratch_;
   Real near_margin_ = 0;  ///< m
+  Real max_skin_ = 0;     ///< m, the largest of ss_ (0 without skins)
   std::vector<Index> fill_;        // scratch of build
   std::vector<Index> sorted_;
   std::vector<Index> cell_of_;     // scratch
   std::vector<Real> hs_;           // radii in sorted order
+  std::vector<Real> ss_;           // skins in sorted order; empty without skins
   std::array<std::vector<Real>, D> ps_;  // positions in sorted order, one array per axis (SIMD loads)
 };
 
@@ -150,9 +168,12 @@ class NeighborSearch {
   /// find with the margin into `candidates` and, in the same pass, the exact
   /// lists (margin 0) into `exact`: the entries and order of find followed by
   /// filter, in one pass over the grid. hb: the radii of the points of grid_b.
+  /// With skin_a (m, one per point a), point a's margin is margin + skin_a[a]:
+  /// with a grid built with skins, candidates are the pairs with
+  /// |x_a - x_b| < max(h_a, h_b) + margin + s_a + s_b.
   void find_with_exact(const VecArray<D>& xa, const std::vector<Real>& ha, const CellGrid<D>& grid_b,
                        const std::vector<Real>& hb, bool same_set, Real margin, NeighborLists* candidates,
-                       NeighborLists* exact);
+                       NeighborLists* exact, const std::vector<Real>* skin_a = nullptr);
 
   /// Keeps the entries of `candidates` (points a against points b) with
   /// |x_a - x_b| < max(h_a, h_b), in their order.
@@ -182,6 +203,7 @@ inline bool CellGrid<D>::query_box(const Vec<D>& x, Real r, Real margin, Eigen::
   // near_max_h_), or of the whole set if x lies outside the grid or the margin
   // exceeds the one near_max_h_ was dilated for.
   Real h_near = max_h_;
+  margin += max_skin_;  // the farthest any point's own skin reaches
   if (margin <= near_margin_) {
     std::size_t c = 0;
     bool inside = true;
@@ -217,7 +239,7 @@ void CellGrid<D>::for_each_near(const Vec<D>& x, Real r, Visit&& visit, Real mar
       Vec<D> dx;
       for (int d = 0; d < D; ++d) dx[d] = x[d] - ps_[d][k];
       const Real d2 = dx.squaredNorm();
-      const Real reach_k = std::max(r, hs_[k]) + margin;
+      const Real reach_k = std::max(r, hs_[k]) + margin + (ss_.empty() ? Real(0) : ss_[k]);
       if (d2 < reach_k * reach_k) visit(sorted_[k], dx, d2);
     }
   };
@@ -230,11 +252,13 @@ void CellGrid<D>::for_each_near(const Vec<D>& x, Real r, Visit&& visit, Real mar
 }
 
 template <int D>
-inline void CellGrid<D>::gather(const Vec<D>& x, Real r, Real margin, Index skip, ListBuffer* out,
-                                ListBuffer* exact) const {
+template <bool kSkins>
+inline void CellGrid<D>::gather_rows(const Vec<D>& x, Real r, Real margin, Index skip, ListBuffer* out,
+                                     ListBuffer* exact) const {
   Eigen::Matrix<long, D, 1> lo, hi;
   if (!query_box(x, r, margin, &lo, &hi)) return;
   const Real* const hs = hs_.data();
+  const Real* const ss = ss_.data();
   const Index* const sorted = sorted_.data();
 #ifdef VSLSPH_GATHER_AVX512
   // Eight candidates at a time: the same tests as the scalar loop below, the
@@ -263,7 +287,8 @@ inline void CellGrid<D>::gather(const Vec<D>& x, Real r, Real margin, Index skip
         }
         // (mask_max with every lane on: GCC 12's plain _mm512_max_pd warns of its undefined source)
         const __m512d near = _mm512_mask_max_pd(rv, __mmask8(0xFF), rv, _mm512_maskz_loadu_pd(valid, hs + k));
-        const __m512d reach = _mm512_add_pd(near, mv);
+        __m512d reach = _mm512_add_pd(near, mv);
+        if constexpr (kSkins) reach = _mm512_add_pd(reach, _mm512_maskz_loadu_pd(valid, ss + k));
         const __m256i j = _mm256_maskz_loadu_epi32(valid, sorted + k);
         const __mmask8 other = _mm256_mask_cmpneq_epi32_mask(valid, j, skipv);
         const __mmask8 in = _mm512_mask_cmp_pd_mask(other, d2, _mm512_mul_pd(reach, reach), _CMP_LT_OQ);
@@ -298,7 +323,8 @@ inline void CellGrid<D>::gather(const Vec<D>& x, Real r, Real margin, Index skip
       for (int d = 0; d < D; ++d) dx[d] = x[d] - ps_[d][k];
       const Real d2 = dx.squaredNorm();
       const Real near = std::max(r, hs[k]);
-      const Real reach_k = near + margin;
+      Real reach_k = near + margin;
+      if constexpr (kSkins) reach_k += ss[k];
       const Index j = sorted[k];
       const bool other = j != skip;
       o[m] = j;

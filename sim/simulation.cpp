@@ -398,7 +398,8 @@ MemoryUse Simulation<D>::memory_use() const {
                w.boundary_grid.heap_bytes();
   m.neighbor_lists = w.fluid_neighbors.heap_bytes() + w.boundary_neighbors.heap_bytes();
   m.candidate_lists = w.candidates.fluid.heap_bytes() + w.candidates.boundary.heap_bytes() +
-                      heap_bytes(w.candidates.x_ref) + heap_bytes(w.candidates.h_ref);
+                      heap_bytes(w.candidates.x_ref) + heap_bytes(w.candidates.h_ref) +
+                      heap_bytes(w.candidates.skin);
   m.pair_factors = heap_bytes(w.fluid_grad_factor) + heap_bytes(w.fluid_own_factor) + heap_bytes(w.fluid_other_factor) +
                    heap_bytes(w.boundary_grad_factor) +
                    heap_bytes(w.boundary_gradient) + heap_bytes(w.kernel_radius);
@@ -605,17 +606,18 @@ double estimate_heap_bytes(const Scene& scene, const std::string& solver, double
   const double ratio = scene.support() / scene.spacing();
   const double entries = scene.dimension == 2 ? kPi * ratio * ratio : 4.0 / 3.0 * kPi * ratio * ratio * ratio;
   const double listed = 1.125 * entries;
-  // Candidates per exact entry with the skin of update_neighbors (0.15 h):
-  // about (1.15)^D, and the pairs whose reach is the larger h; 1.95 measured in 3D.
-  const double candidates = scene.dimension == 2 ? 1.5 : 1.95;
+  // Candidates per exact entry with update_neighbors' skins (a skin per
+  // particle, at most 0.1 max h each): 1.22-1.30 measured over the 3D dam
+  // break's first 0.6 s (a bound: less at rest); the 2D figure is not measured.
+  const double candidates = 1.3;
   const double state = 3 * vec + 5 * real + index + 2 * real;  // x v a, mass h h0 rho p, id, carried values
   const bool iterative = solver == "dfsph" || solver == "iisph" || solver == "pcisph";
   double per_fluid = state + (iterative ? state : 0);          // the copy a retry restarts from
   per_fluid += listed * index + 2 * index;                     // exact lists, fluid and boundary
-  per_fluid += candidates * listed * index + 2 * index + vec + real;  // candidates, their x and h
+  per_fluid += candidates * listed * index + 2 * index + vec + 2 * real;  // candidates, their x, h and skin
   per_fluid += listed * factor + vec + 4 * real;               // pair factors, boundary gradient, kernel constants
   const double grid = 5 * index + 2 * vec + 3 * real;          // per point: sort, cells, sorted x, h, max h
-  per_fluid += grid;
+  per_fluid += grid + real;                                    // and the fluid grid's sorted skins
   // VSLSPH's grad-h form (its default) stores the own-h and other-h factors, whose mean is the averaged
   // one: one array per entry more than the others; Omega, the slope of the h update, the force coefficient.
   if (solver == "vslsph") per_fluid += listed * factor + 3 * real;

@@ -16,62 +16,98 @@ namespace vslsph {
 
 template <int D>
 void update_neighbors(World<D>& w) {
-  const auto start = std::chrono::steady_clock::now();
+  using Clock = std::chrono::steady_clock;
+  const auto since = [](Clock::time_point t) { return std::chrono::duration<Real>(Clock::now() - t).count(); };
+  const auto start = Clock::now();
   const FluidParticles<D>& f = w.fluid;
   auto& c = w.candidates;
   const std::ptrdiff_t n = std::ptrdiff_t(f.size());
-  // motion: 2 max|x - x_ref| + max(h - h_ref) since the lists were built, m
-  // (a pair's distance minus its reach cannot have shrunk by more).
+  // The lists hold every pair while each particle's drift since the build,
+  // |x - x_ref| + max(h - h_ref, 0), is under its own skin: a pair's distance
+  // has shrunk by at most the two displacements and its reach max(h_i, h_j)
+  // grown by at most the larger growth of h, so by less than s_i + s_j.
   const bool same_storage = c.generation == w.storage_generation && c.x_ref.size() == f.size();
-  Real motion = 0;
-  if (same_storage) {
-    Real disp2 = 0, dh = 0;
-#pragma omp parallel for reduction(max : disp2, dh) schedule(static)
+  bool valid = same_storage && !c.skin.empty() && c.skin.size() == f.size();
+  if (valid) {
+    int crossed = 0;
+#pragma omp parallel for reduction(| : crossed) schedule(static)
     for (std::ptrdiff_t i = 0; i < n; ++i) {
-      disp2 = std::max(disp2, (f.x[i] - c.x_ref[i]).squaredNorm());
-      dh = std::max(dh, f.h[i] - c.h_ref[i]);
+      const Real room = c.skin[i] - std::max(f.h[i] - c.h_ref[i], Real(0));
+      // (written so that a NaN position counts as crossed: the grid build then rejects it)
+      crossed |= int(room <= 0 || !((f.x[i] - c.x_ref[i]).squaredNorm() < room * room));
     }
-    motion = 2 * std::sqrt(disp2) + dh;
+    valid = crossed == 0;
   }
-  using Clock = std::chrono::steady_clock;
-  const auto since = [](Clock::time_point t) { return std::chrono::duration<Real>(Clock::now() - t).count(); };
-  if (same_storage && c.skin > 0 && motion < c.skin) {
+  if (valid) {
     ++c.uses;
     const auto t0 = Clock::now();
     w.search.filter(c.fluid, f.x, f.h, f.x, f.h, &w.fluid_neighbors);
     w.search.filter(c.boundary, f.x, f.h, w.boundary.x, w.boundary.h, &w.boundary_neighbors);
     w.neighbor_filter_s += since(t0);
   } else {
-    // A skin costs a wider search and a filter pass every step; it pays only
-    // when the lists then serve several steps. Measured on the 3D dam break:
-    // a build with the skin 0.15 h costs 2.3 times an exact search, a filter
-    // 0.6 times. So the skin is used unless the particles moved, per step
-    // since the last build, more than a quarter of it (lists lasting < 4 steps).
+    // Each skin is what the particle drifts in kStepsPerList steps at its
+    // present pace (its velocity times the step size the next step grows from,
+    // or its drift per step since the last build if that was more), within
+    // [largest / 8, largest]. (dt_growth_ref_s, not last_dt_s: it is
+    // checkpointed, so a resumed run sizes the same skins.)
+    // One global skin made the fastest particle set every list's life: at the
+    // 3D dam break's impact a list lasted under 4 steps and every step
+    // searched the grid, though the median particle moved a fifth as far as
+    // the fastest (issue 14). Lists end when the first particle outruns its
+    // skin (one that sped up), so they last fewer steps than kStepsPerList:
+    // 5.0 on average over the dam break's first 0.6 s (12 kept against 8,
+    // within this machine's noise; docs/benchmarks.md, "A skin per particle").
+    constexpr Real kStepsPerList = 12;
     Real h_max = 0;
     for (Real h : f.h) h_max = std::max(h_max, h);
-    Real skin = w.skin_fraction * h_max;
-    if (same_storage && c.uses > 0 && motion / Real(c.uses) > skin / 4) skin = 0;
+    const Real largest = w.skin_fraction * h_max, smallest = largest / 8;
+    const Real dt = w.dt_growth_ref_s;
+    const bool rates = same_storage && c.uses > 0;
+    // The farthest any particle gets in kMinStepsPerList steps at its pace, m.
+    constexpr Real kMinStepsPerList = 3;
+    Real farthest = 0;
+    if (largest > 0) {
+      c.skin.resize(f.size());
+#pragma omp parallel for reduction(max : farthest) schedule(static)
+      for (std::ptrdiff_t i = 0; i < n; ++i) {
+        Real pace = f.v[i].norm() * dt;  // m a step
+        if (rates)
+          pace = std::max(pace, ((f.x[i] - c.x_ref[i]).norm() + std::max(f.h[i] - c.h_ref[i], Real(0))) /
+                                    Real(c.uses));
+        // (a NaN pace gets the largest skin)
+        c.skin[i] = pace < largest / kStepsPerList ? std::max(kStepsPerList * pace, smallest) : largest;
+        farthest = std::max(farthest, kMinStepsPerList * pace);
+      }
+    }
+    // A skin costs a wider search and a filter every step; it pays only when
+    // the lists serve several steps. Measured on the 3D dam break: a build
+    // with a skin of 0.15 h costs 2.3 times an exact search, a filter 0.6
+    // times. So when some particle would outrun the largest skin within
+    // kMinStepsPerList steps (DFSPH's large steps), the lists are built exact,
+    // with no candidates, and the paces are measured again next step. (3, not
+    // the 4 of the single skin: the dam break's impact kept more lists, 927
+    // grid searches against 993 in 4650 steps, and DFSPH's choices were the same.)
+    if (!(farthest < largest)) c.skin.clear();
     auto t0 = Clock::now();
-    w.fluid_grid.build(f.x, f.h);
+    w.fluid_grid.build(f.x, f.h, 0, c.skin.empty() ? nullptr : &c.skin);
     w.neighbor_grid_s += since(t0);
     t0 = Clock::now();
-    if (skin > 0) {
-      w.search.find_with_exact(f.x, f.h, w.fluid_grid, f.h, true, skin, &c.fluid, &w.fluid_neighbors);
-      w.search.find_with_exact(f.x, f.h, w.boundary_grid, w.boundary.h, false, skin, &c.boundary,
-                               &w.boundary_neighbors);
+    if (!c.skin.empty()) {
+      w.search.find_with_exact(f.x, f.h, w.fluid_grid, f.h, true, 0, &c.fluid, &w.fluid_neighbors, &c.skin);
+      w.search.find_with_exact(f.x, f.h, w.boundary_grid, w.boundary.h, false, 0, &c.boundary,
+                               &w.boundary_neighbors, &c.skin);
     } else {
       w.search.find(f.x, f.h, w.fluid_grid, true, &w.fluid_neighbors);
       w.search.find(f.x, f.h, w.boundary_grid, false, &w.boundary_neighbors);
     }
     w.neighbor_find_s += since(t0);
-    c.skin = skin;
     c.x_ref = f.x;
     c.h_ref = f.h;
     c.generation = w.storage_generation;
     c.uses = 1;
     ++w.neighbor_rebuilds;
   }
-  w.neighbor_search_s += std::chrono::duration<Real>(std::chrono::steady_clock::now() - start).count();
+  w.neighbor_search_s += since(start);
 }
 
 template <int D>

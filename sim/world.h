@@ -126,21 +126,26 @@ struct World {
   /// grid searches (fluid and boundary lists) and the filters of candidate lists.
   Real neighbor_grid_s = 0, neighbor_find_s = 0, neighbor_filter_s = 0;
 
-  /// Verlet candidate lists: pairs closer than max(h_i, h_j) + skin when they
-  /// were built. Each step's exact lists are filtered from them; they are
-  /// rebuilt by a grid search only when a pair could have crossed the skin
-  /// (2 max|x - x_ref| + max(h - h_ref) >= skin) or the storage changed.
-  /// Fast flows (lists that would last under 4 steps) get exact lists each
-  /// step instead (skin 0), see update_neighbors.
+  /// Verlet candidate lists with a skin per particle: fluid pairs closer than
+  /// max(h_i, h_j) + s_i + s_j when they were built, wall pairs closer than
+  /// max(h_i, h_b) + s_i. Each step's exact lists are filtered from them; they
+  /// are rebuilt by a grid search only when some particle's drift since the
+  /// build, |x - x_ref| + max(h - h_ref, 0), reached its own skin, or the
+  /// storage changed. Each skin is sized by that particle's own motion, so a
+  /// few fast particles no longer shrink every list's life (update_neighbors).
   struct Candidates {
     NeighborLists fluid, boundary;
     VecArray<D> x_ref;
     std::vector<Real> h_ref;
-    Real skin = 0;  ///< m; 0: no candidates, the exact lists were built directly
+    std::vector<Real> skin;  ///< m, per fluid particle; empty: no candidates, the exact lists were built directly
     std::uint64_t uses = 0;  ///< steps served since the build, the build's own included
     std::uint64_t generation = ~std::uint64_t(0);
   } candidates;
-  Real skin_fraction = Real(0.15);        ///< skin = skin_fraction * max h at a rebuild
+  /// The largest skin, times the largest h at a rebuild (0: exact lists every
+  /// step). A query's margin s_i + (the largest skin) within the quarter of
+  /// max h that the grid's near-h table is dilated for keeps the query box
+  /// tight; beyond it (above 0.125) the lists are still exact, the search slower.
+  Real skin_fraction = Real(0.1);
   std::uint64_t storage_generation = 0;   ///< bumped whenever fluid storage is re-ordered or resized
   std::uint64_t neighbor_rebuilds = 0;    ///< grid searches so far (the rest were filters)
 

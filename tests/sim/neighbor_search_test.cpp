@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <random>
 
 #include "sim/neighbor_search.h"
@@ -168,6 +169,57 @@ void check_one_big_h(unsigned seed) {
 TEST(NeighborSearch, OneBigHMatchesBruteForce2D) { check_one_big_h<2>(21); }
 TEST(NeighborSearch, OneBigHMatchesBruteForce3D) { check_one_big_h<3>(22); }
 
+// Candidate lists with a skin per particle (update_neighbors): a grid built
+// with skins s and queries with their own skins list exactly the pairs with
+// |x_i - x_j| < max(h_i, h_j) + s_i + s_j (walls: + s_i only), and the exact
+// lists of the same pass are brute force's; skins of every size up to the
+// largest update_neighbors gives, some zero, and one point with a big h.
+template <int D>
+void check_per_particle_skins(unsigned seed) {
+  VecArray<D> x, y;
+  std::vector<Real> h, hy;
+  const double h_lo = D == 2 ? 0.02 : 0.06, h_hi = D == 2 ? 0.05 : 0.11;
+  random_cloud<D>(D == 2 ? 2500 : 4000, h_lo, h_hi, seed, &x, &h);
+  random_cloud<D>(D == 2 ? 400 : 1200, h_lo, h_hi, seed + 1, &y, &hy);
+  h[9] = 3 * h_hi;
+  std::mt19937 rng(seed + 2);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  std::vector<Real> skin(x.size());
+  for (Real& s : skin) s = unit(rng) < 0.1 ? 0.0 : Real(0.1) * h[9] * unit(rng);
+  skin[9] = Real(0.1) * h[9];
+  CellGrid<D> grid, grid_y;
+  grid.build(x, h, 0, &skin);
+  grid_y.build(y, hy);
+  NeighborSearch<D> search;
+  NeighborLists candidates, exact, slow;
+  const auto brute_candidates = [&](const VecArray<D>& xb, const std::vector<Real>& hb, const Real* sb,
+                                    bool same_set) {
+    slow.offset.assign(1, 0);
+    slow.index.clear();
+    for (std::size_t i = 0; i < x.size(); ++i) {
+      for (std::size_t j = 0; j < xb.size(); ++j) {
+        if (same_set && i == j) continue;
+        const Real reach = std::max(h[i], hb[j]) + skin[i] + (sb ? sb[j] : Real(0));
+        if ((x[i] - xb[j]).squaredNorm() < reach * reach) slow.index.push_back(Index(j));
+      }
+      slow.offset.push_back(Index(slow.index.size()));
+    }
+  };
+  search.find_with_exact(x, h, grid, h, true, 0, &candidates, &exact, &skin);
+  brute_candidates(x, h, skin.data(), true);
+  expect_same_sets(candidates, slow);
+  find_neighbors_brute_force<D>(x, h, x, h, true, &slow);
+  expect_same_sets(exact, slow);
+  EXPECT_GT(candidates.total(), exact.total());
+  search.find_with_exact(x, h, grid_y, hy, false, 0, &candidates, &exact, &skin);
+  brute_candidates(y, hy, nullptr, false);
+  expect_same_sets(candidates, slow);
+  find_neighbors_brute_force<D>(x, h, y, hy, false, &slow);
+  expect_same_sets(exact, slow);
+}
+TEST(NeighborSearch, PerParticleSkinsMatchBruteForce2D) { check_per_particle_skins<2>(61); }
+TEST(NeighborSearch, PerParticleSkinsMatchBruteForce3D) { check_per_particle_skins<3>(62); }
+
 TEST(NeighborSearch, RelationIsSymmetric) {
   VecArray<3> x;
   std::vector<Real> h;
@@ -229,6 +281,53 @@ TEST(NeighborSearch, CandidateListsStayExactUnderMotion) {
   }
   EXPECT_GT(w.neighbor_rebuilds, 1u) << "the skin should have been crossed at least once";
   EXPECT_LT(w.neighbor_rebuilds, 40u) << "most steps should only filter";
+}
+
+// A few fast particles among slow ones (a splash over a pool): each skin
+// follows its own particle's pace, so the lists stay exact step after step,
+// serve several steps each, and the slow majority's candidates stay few (one
+// skin of 0.15 max h for all, the former design, would list about
+// (1 + 0.15 * 0.06 / 0.05)^3 = 1.6 candidates an exact pair here).
+TEST(NeighborSearch, CandidateListsStayExactWithFewFastParticles) {
+  World<3> w;
+  std::mt19937 rng(12);
+  std::uniform_real_distribution<double> pos(0.0, 0.5), unit(-1.0, 1.0);
+  const std::size_t n = 1500;
+  w.fluid.resize(n);
+  const Real dt = 1e-3;  // s
+  w.dt_growth_ref_s = dt;
+  for (std::size_t i = 0; i < n; ++i) {
+    for (int d = 0; d < 3; ++d) w.fluid.x[i][d] = pos(rng);
+    w.fluid.h[i] = 0.05 * (1 + 0.2 * unit(rng));
+    // One in fifty at 1 m/s (1 mm a step: its skin is the largest, 6 mm), the rest at 0.05 m/s.
+    const Real speed = i % 50 == 0 ? 1.0 : 0.05;
+    w.fluid.v[i] = speed * Vec<3>(unit(rng), unit(rng), unit(rng)).normalized();
+  }
+  for (int k = 0; k < 200; ++k) w.boundary.x.push_back(Vec<3>(pos(rng), pos(rng), 0.0));
+  w.boundary.h.assign(w.boundary.x.size(), 0.05);
+  w.boundary_grid.build(w.boundary.x, w.boundary.h);
+  NeighborLists slow;
+  const int steps = 60;
+  double candidates = 0, exact = 0;
+  for (int step = 0; step < steps; ++step) {
+    update_neighbors(w);
+    candidates += double(w.candidates.fluid.total());
+    exact += double(w.fluid_neighbors.total());
+    find_neighbors_brute_force<3>(w.fluid.x, w.fluid.h, w.fluid.x, w.fluid.h, true, &slow);
+    expect_same_sets(w.fluid_neighbors, slow);
+    find_neighbors_brute_force<3>(w.fluid.x, w.fluid.h, w.boundary.x, w.boundary.h, false, &slow);
+    ASSERT_EQ(w.boundary_neighbors.total(), slow.total()) << "step " << step;
+    for (std::size_t i = 0; i < n; ++i) {
+      w.fluid.x[i] += dt * w.fluid.v[i];
+      w.fluid.h[i] *= 1 + 0.001 * unit(rng);
+    }
+  }
+  // The fast particles' skins last 6 steps.
+  EXPECT_LE(w.neighbor_rebuilds, std::uint64_t(steps / 5)) << "most steps should only filter";
+  EXPECT_GT(w.neighbor_rebuilds, 1u);
+  EXPECT_LT(candidates / exact, 1.25);
+  std::printf("[ skins    ] %llu builds in %d steps, %.3f candidates an exact fluid pair\n",
+              static_cast<unsigned long long>(w.neighbor_rebuilds), steps, candidates / exact);
 }
 
 // The lists are written into their own storage, in slices guessed from the
