@@ -7,8 +7,10 @@
 // Each is timed as an exact search (no skin) and as a candidate search with
 // one margin of 0.15 h_max for every pair (update_neighbors' former single
 // skin; it now gives each particle a skin of its own, at most 0.1 h_max).
-// Only the search is timed, not the grid build. Counters: particles,
-// nbrs_per_particle (entries of the lists per particle), ns_per_particle.
+// Only the search is timed, not the grid build. FilterJittered times the step
+// between searches instead: the exact lists filtered from candidate lists.
+// Counters: particles, nbrs_per_particle (entries of the lists per particle),
+// ns_per_particle; the filter also candidates_per_particle.
 //
 //   neighbor_bench [Google Benchmark flags]
 #include <benchmark/benchmark.h>
@@ -71,6 +73,31 @@ void run_jittered(benchmark::State& state, Real skin_fraction) {
   run_block(state, jittered, skin_fraction);
 }
 
+// The step between grid searches (update_neighbors): the exact lists filtered
+// from candidate lists of margin 0.1 h_max, found once, after every point has
+// moved up to a twentieth of the spacing along each axis (at random), so that
+// some pairs leave and some enter the exact lists.
+void BM_FilterJittered(benchmark::State& state) {
+  static Block b = make_block(false, true);
+  NeighborSearch<3> search;
+  NeighborLists candidates, exact;
+  search.find(b.x, b.h, b.grid, true, &candidates, Real(0.1) * b.grid.max_radius());
+  VecArray<3> moved = b.x;
+  std::uint32_t seed = 777;
+  for (Vec<3>& p : moved)
+    for (int d = 0; d < 3; ++d) {
+      seed = seed * 1664525u + 1013904223u;
+      p[d] += Real(0.002) * (Real(seed >> 8) / Real(1 << 24) - Real(0.5));
+    }
+  for (auto _ : state) search.filter(candidates, moved, b.h, moved, b.h, &exact);
+  const double n = double(b.x.size());
+  state.counters["particles"] = n;
+  state.counters["candidates_per_particle"] = double(candidates.total()) / n;
+  state.counters["nbrs_per_particle"] = double(exact.total()) / n;
+  state.counters["ns_per_particle"] =
+      benchmark::Counter(n * 1e-9, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+}
+
 void BM_FindUniform(benchmark::State& s) { run(s, false, 0); }
 void BM_FindJittered(benchmark::State& s) { run_jittered(s, 0); }
 void BM_FindSkinJittered(benchmark::State& s) { run_jittered(s, Real(0.15)); }
@@ -83,6 +110,7 @@ BENCHMARK(BM_FindSkinUniform)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 BENCHMARK(BM_FindSkinOneBigH)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 BENCHMARK(BM_FindJittered)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 BENCHMARK(BM_FindSkinJittered)->Unit(benchmark::kMillisecond)->MinTime(1.0);
+BENCHMARK(BM_FilterJittered)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 
 }  // namespace
 }  // namespace vslsph

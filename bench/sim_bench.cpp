@@ -68,6 +68,31 @@ void BM_NeighborSearch3DFilter(benchmark::State& state) {
 }
 BENCHMARK(BM_NeighborSearch3DFilter)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 
+// The exact wall lists alone, from the walls' grid with its box counts
+// (CellGrid::count_boxes, as every run has them) and from the same grid
+// without them: queries with no wall in their box return at once or scan
+// their empty rows. Run both in one process, interleaved:
+//   sim_bench --benchmark_filter=WallSearch --benchmark_repetitions=5 --benchmark_enable_random_interleaving=true
+void run_wall_search(benchmark::State& state, bool counted) {
+  World<3>& w = dam_break_3d().world();
+  CellGrid<3> scanned;
+  if (!counted) scanned.build(w.boundary.x, w.boundary.h);
+  const CellGrid<3>& grid = counted ? w.boundary_grid : scanned;
+  NeighborSearch<3> search;
+  NeighborLists lists;
+  for (auto _ : state) search.find(w.fluid.x, w.fluid.h, grid, false, &lists);
+  const double n = double(w.fluid.size());
+  std::size_t without = 0;
+  for (std::size_t i = 0; i < lists.size(); ++i) without += lists.count(i) == 0;
+  state.counters["particles"] = n;
+  state.counters["boundary_nbrs_per_particle"] = double(lists.total()) / n;
+  state.counters["share_without_walls"] = double(without) / n;
+}
+void BM_WallSearch3DCounted(benchmark::State& state) { run_wall_search(state, true); }
+void BM_WallSearch3DScanned(benchmark::State& state) { run_wall_search(state, false); }
+BENCHMARK(BM_WallSearch3DCounted)->Unit(benchmark::kMillisecond)->MinTime(1.0);
+BENCHMARK(BM_WallSearch3DScanned)->Unit(benchmark::kMillisecond)->MinTime(1.0);
+
 void BM_WcsphStep3D(benchmark::State& state) {
   Simulation<3>& sim = dam_break_3d();
   const std::uint64_t rebuilds_before = sim.world().neighbor_rebuilds;

@@ -94,12 +94,20 @@ class CellGrid {
   void build(const VecArray<D>& x, const std::vector<Real>& h, Real min_cell_size = 0,
              const std::vector<Real>* skin = nullptr);
 
+  /// Tabulates how many points every box of cells holds (a summed-area table,
+  /// 4 bytes per cell corner, (dims + 1)^D of them), so that a query whose box holds none returns at once
+  /// instead of scanning its rows. For a grid built once and queried every
+  /// build, the walls': most fluid particles have no wall within reach (issue
+  /// 14: the wall search was 16 % of a grid search on the 3D dam break). The
+  /// next build drops the table.
+  void count_boxes();
+
   std::size_t size() const { return sorted_.size(); }
   Real cell_size() const { return cell_size_; }
   Real max_radius() const { return max_h_; }
   /// sorted()[k] is the particle stored at sorted position k.
   const std::vector<Index>& sorted() const { return sorted_; }
-  /// Bytes of the cell table, the sorted copies and the scratch of build.
+  /// Bytes of the cell table (and the box counts), the sorted copies and the scratch of build.
   std::size_t heap_bytes() const;
 
   /// Calls visit(j, x - x_j, |x - x_j|^2) for every point j with
@@ -138,6 +146,9 @@ class CellGrid {
   Real max_h_ = 0;
   Eigen::Matrix<long, D, 1> dims_ = Eigen::Matrix<long, D, 1>::Ones();
   std::vector<Index> cell_start_;  // dense, size cells + 1
+  /// With count_boxes: box_counts_[c'] the points in the cells below c' along
+  /// every axis, c' over (dims + 1)^D; empty otherwise.
+  std::vector<Index> box_counts_;
   /// Per cell c, the largest h of any point within near_reach_cells_ cells of
   /// c along every axis (m): every point that can reach a query point in c
   /// with a margin up to near_margin_.
@@ -223,6 +234,22 @@ inline bool CellGrid<D>::query_box(const Vec<D>& x, Real r, Real margin, Eigen::
     if (b < 0 || a >= Real(dims_[d])) return false;  // query entirely outside the grid
     lo[d] = a < 0 ? 0 : long(a);
     hi[d] = b >= Real(dims_[d]) ? dims_[d] - 1 : long(b);
+  }
+  if (!box_counts_.empty()) {
+    // The points in the box [lo, hi] by inclusion-exclusion over its 2^D
+    // corners (modulo 2^32: the true count is below it).
+    Index in_box = 0;
+    for (int corner = 0; corner < (1 << D); ++corner) {
+      std::size_t c = 0;
+      bool negative = false;
+      for (int d = D - 1; d >= 0; --d) {
+        const bool upper = (corner >> d) & 1;
+        c = c * std::size_t(dims_[d] + 1) + std::size_t(upper ? hi[d] + 1 : lo[d]);
+        negative ^= !upper;
+      }
+      in_box = negative ? in_box - box_counts_[c] : in_box + box_counts_[c];
+    }
+    if (in_box == 0) return false;
   }
   return true;
 }

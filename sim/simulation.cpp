@@ -118,6 +118,7 @@ Simulation<D>::Simulation(const Scene& scene, const std::string& solver_override
   w.fluid = seed_fluid<D>(scene);
   w.boundary = build_boundary<D>(scene, w.kernel);
   w.boundary_grid.build(w.boundary.x, w.boundary.h);
+  w.boundary_grid.count_boxes();
   const BoxDesc keep_box = wall_layer_box(scene);
   domain_min_ = to_vec<D>(keep_box.min);
   domain_max_ = to_vec<D>(keep_box.max);

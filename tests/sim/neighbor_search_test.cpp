@@ -211,14 +211,96 @@ void check_per_particle_skins(unsigned seed) {
   find_neighbors_brute_force<D>(x, h, x, h, true, &slow);
   expect_same_sets(exact, slow);
   EXPECT_GT(candidates.total(), exact.total());
-  search.find_with_exact(x, h, grid_y, hy, false, 0, &candidates, &exact, &skin);
+  NeighborLists wall_candidates, wall_exact;
+  search.find_with_exact(x, h, grid_y, hy, false, 0, &wall_candidates, &wall_exact, &skin);
   brute_candidates(y, hy, nullptr, false);
-  expect_same_sets(candidates, slow);
+  expect_same_sets(wall_candidates, slow);
   find_neighbors_brute_force<D>(x, h, y, hy, false, &slow);
-  expect_same_sets(exact, slow);
+  expect_same_sets(wall_exact, slow);
+
+  // Each point moved by less than its own skin, in a random direction: the
+  // candidates still hold every pair, so filtering them gives brute force's
+  // lists at the new positions (update_neighbors' argument, walls included).
+  VecArray<D> moved = x;
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    Vec<D> direction;
+    for (int d = 0; d < D; ++d) direction[d] = unit(rng) - 0.5;
+    moved[i] += Real(0.9) * skin[i] * unit(rng) * direction.normalized();
+  }
+  NeighborLists fluid_out, wall_out;
+  search.filter(candidates, moved, h, moved, h, &fluid_out);
+  search.filter(wall_candidates, moved, h, y, hy, &wall_out);
+  find_neighbors_brute_force<D>(moved, h, moved, h, true, &slow);
+  expect_same_sets(fluid_out, slow);
+  find_neighbors_brute_force<D>(moved, h, y, hy, false, &slow);
+  expect_same_sets(wall_out, slow);
 }
 TEST(NeighborSearch, PerParticleSkinsMatchBruteForce2D) { check_per_particle_skins<2>(61); }
 TEST(NeighborSearch, PerParticleSkinsMatchBruteForce3D) { check_per_particle_skins<3>(62); }
+
+// A grid with its boxes counted (count_boxes, as the walls' grid is) skips
+// queries whose box holds no point; the lists must not change. The walls are
+// the shell of a box around the queries, so most queries fall inside the
+// grid with no wall in their box, some reach the shell, and some lie beyond
+// it. A rebuild over other points drops the table.
+template <int D>
+void check_counted_boxes(unsigned seed) {
+  VecArray<D> x, walls;
+  std::vector<Real> h, hw;
+  random_cloud<D>(D == 2 ? 2000 : 4000, 0.03, 0.08, seed, &x, &h);
+  random_cloud<D>(D == 2 ? 800 : 8000, 0.03, 0.05, seed + 1, &walls, &hw);
+  for (std::size_t b = 0; b < walls.size(); ++b) {
+    // Each wall point pushed onto one face of [0, 1]^D, 0.05 thick.
+    const int axis = int(b % D);
+    walls[b][axis] = (b / D) % 2 == 0 ? Real(0.05) * walls[b][axis] : 1 - Real(0.05) * walls[b][axis];
+  }
+  for (Vec<D>& p : x) p = Real(1.2) * p - Vec<D>::Constant(Real(0.1));  // some queries beyond the shell
+  CellGrid<D> grid;
+  grid.build(walls, hw);
+  NeighborSearch<D> search;
+  NeighborLists scanned, counted, candidates, exact, counted_candidates, counted_exact, slow;
+  std::vector<Real> skin(x.size(), Real(0.005));
+  search.find(x, h, grid, false, &scanned);
+  search.find_with_exact(x, h, grid, hw, false, 0, &candidates, &exact, &skin);
+  const std::size_t bytes_scanned = grid.heap_bytes();
+  grid.count_boxes();
+  EXPECT_GT(grid.heap_bytes(), bytes_scanned);
+  search.find(x, h, grid, false, &counted);
+  find_neighbors_brute_force<D>(x, h, walls, hw, false, &slow);
+  expect_same_sets(counted, slow);
+  EXPECT_EQ(counted.offset, scanned.offset);
+  EXPECT_EQ(counted.index, scanned.index);
+  search.find_with_exact(x, h, grid, hw, false, 0, &counted_candidates, &counted_exact, &skin);
+  EXPECT_EQ(counted_candidates.index, candidates.index);
+  EXPECT_EQ(counted_exact.index, exact.index);
+  NeighborLists visited;  // for_each_near's, in its order
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    grid.for_each_near(x[i], h[i], [&](Index j, const Vec<D>&, Real) { visited.index.push_back(j); });
+    visited.offset.push_back(Index(visited.index.size()));
+  }
+  EXPECT_EQ(visited.offset, scanned.offset);
+  EXPECT_EQ(visited.index, scanned.index);
+  // Queries inside the shell, farther than 0.25 from every face, have empty boxes.
+  std::size_t inner = 0;
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    const bool deep = (x[i].array() > 0.25).all() && (x[i].array() < 0.75).all();
+    inner += deep;
+    if (deep) {
+      EXPECT_EQ(counted.count(i), 0u) << i;
+    }
+  }
+  EXPECT_GT(inner, x.size() / 20);  // (0.5 / 1.2)^D of them: 17 % in 2D, 7 % in 3D
+  // A rebuild over fewer, shifted points (another grid shape) drops the table.
+  VecArray<D> moved(walls.begin(), walls.begin() + std::ptrdiff_t(walls.size() / 2));
+  std::vector<Real> hm(hw.begin(), hw.begin() + std::ptrdiff_t(hw.size() / 2));
+  for (Vec<D>& p : moved) p *= Real(0.7);
+  grid.build(moved, hm);
+  search.find(x, h, grid, false, &counted);
+  find_neighbors_brute_force<D>(x, h, moved, hm, false, &slow);
+  expect_same_sets(counted, slow);
+}
+TEST(NeighborSearch, CountedBoxesMatchBruteForce2D) { check_counted_boxes<2>(71); }
+TEST(NeighborSearch, CountedBoxesMatchBruteForce3D) { check_counted_boxes<3>(72); }
 
 TEST(NeighborSearch, RelationIsSymmetric) {
   VecArray<3> x;
