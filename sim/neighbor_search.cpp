@@ -163,41 +163,40 @@ void CellGrid<D>::dilate_along_axis(const float* in, float* out, std::size_t cel
 
 template <int D>
 void CellGrid<D>::count_boxes() {
-  // box_counts_ over (dims + 1)^D corners: 0 on every lower face, then the
-  // cells' counts summed along x, then y (then z).
-  Eigen::Matrix<long, D, 1> corners;
+  // Each cell's count at its upper corner, then summed along every axis in
+  // turn: box_counts_ over (dims + 1)^D corners, 0 on the lower faces.
+  std::array<std::size_t, D> corners;
   std::size_t size = 1;
-  for (int d = 0; d < D; ++d) size *= std::size_t(corners[d] = dims_[d] + 1);
+  for (int d = 0; d < D; ++d) size *= corners[d] = std::size_t(dims_[d]) + 1;
   box_counts_.assign(size, 0);
   if (sorted_.empty()) return;
   std::size_t cell = 0;
-  const std::size_t rows = size / std::size_t(corners[0]);
-  for (std::size_t row = 0; row < rows; ++row) {
-    // Row `row` of corners: its y (and z) index, skipped if 0 on any axis.
-    std::size_t rest = row;
-    bool lower_face = false;
-    for (int d = 1; d < D; ++d) {
-      lower_face = lower_face || rest % std::size_t(corners[d]) == 0;
-      rest /= std::size_t(corners[d]);
-    }
-    if (lower_face) continue;
-    Index* const out = box_counts_.data() + row * std::size_t(corners[0]);
-    for (long cx = 0; cx < dims_[0]; ++cx, ++cell) out[cx + 1] = out[cx] + (cell_start_[cell + 1] - cell_start_[cell]);
+  const auto place = [&](std::size_t corner) {
+    box_counts_[corner] = cell_start_[cell + 1] - cell_start_[cell];
+    ++cell;
+  };
+  if constexpr (D == 2) {
+    for (std::size_t y = 1; y < corners[1]; ++y)
+      for (std::size_t x = 1; x < corners[0]; ++x) place(y * corners[0] + x);
+  } else {
+    for (std::size_t z = 1; z < corners[2]; ++z)
+      for (std::size_t y = 1; y < corners[1]; ++y)
+        for (std::size_t x = 1; x < corners[0]; ++x) place((z * corners[1] + y) * corners[0] + x);
   }
-  // Sum along the other axes: corner c gets the one below it along d.
-  std::size_t stride = std::size_t(corners[0]);
-  for (int d = 1; d < D; ++d) {
-    const std::size_t span = stride * std::size_t(corners[d]);
+  std::size_t stride = 1;
+  for (int d = 0; d < D; ++d) {
+    const std::size_t span = stride * corners[d];
     for (std::size_t c = 0; c < size; ++c)
-      if ((c % span) >= stride) box_counts_[c] += box_counts_[c - stride];
+      if (c % span >= stride) box_counts_[c] += box_counts_[c - stride];
     stride = span;
   }
 }
 
 template <int D>
 std::size_t CellGrid<D>::heap_bytes() const {
-  std::size_t bytes = vslsph::heap_bytes(cell_start_) + vslsph::heap_bytes(box_counts_) + vslsph::heap_bytes(near_max_h_) +
-                      vslsph::heap_bytes(dilate_scratch_) + vslsph::heap_bytes(fill_) + vslsph::heap_bytes(sorted_) +
+  std::size_t bytes = vslsph::heap_bytes(cell_start_) + vslsph::heap_bytes(box_counts_) +
+                      vslsph::heap_bytes(near_max_h_) + vslsph::heap_bytes(dilate_scratch_) +
+                      vslsph::heap_bytes(fill_) + vslsph::heap_bytes(sorted_) +
                       vslsph::heap_bytes(cell_of_) + vslsph::heap_bytes(hs_) + vslsph::heap_bytes(ss_);
   for (const auto& p : ps_) bytes += vslsph::heap_bytes(p);
   return bytes;

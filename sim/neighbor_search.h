@@ -95,11 +95,11 @@ class CellGrid {
              const std::vector<Real>* skin = nullptr);
 
   /// Tabulates how many points every box of cells holds (a summed-area table,
-  /// 4 bytes per cell corner, (dims + 1)^D of them), so that a query whose box holds none returns at once
-  /// instead of scanning its rows. For a grid built once and queried every
-  /// build, the walls': most fluid particles have no wall within reach (issue
-  /// 14: the wall search was 16 % of a grid search on the 3D dam break). The
-  /// next build drops the table.
+  /// 4 bytes per cell corner, (dims + 1)^D of them), so that a query whose box
+  /// holds none returns at once instead of scanning its rows. For a grid built
+  /// once and queried every build, the walls': most fluid particles have no
+  /// wall within reach (issue 14: the wall search was 16 % of a grid search on
+  /// the 3D dam break). The next build drops the table.
   void count_boxes();
 
   std::size_t size() const { return sorted_.size(); }
