@@ -4,9 +4,13 @@
 // per step, pressure-solver iterations per step and the compression error
 // mean_i max(rho_i/rho0 - 1, 0) averaged over the steps (and its largest value).
 //
-//   solvers_bench [--scene FILE] [--time SECONDS] [--methods a,b,...] [Google Benchmark flags]
+//   solvers_bench [--scene FILE] [--time SECONDS] [--methods a,b,...] [--skin-fraction F]
+//                 [Google Benchmark flags]
 //
 // Defaults: scenes/dam_break_3d.json, 0.1 s, wcsph,pcisph,iisph,dfsph,vslsph.
+// --skin-fraction sets World::skin_fraction, the Verlet lists' largest skin
+// over max h (default 0.1); 0 builds exact lists from the grid every step and
+// keeps no candidate lists: the memory-lean end of the trade (issue 14).
 // A method named "<method>+vh" runs with variable h ("smoothing_length":
 // {"mode": "variable"}, its defaults; sim/smoothing_length/smoothing_length.h).
 // Each method is one benchmark run of one iteration (the simulation is the
@@ -19,8 +23,10 @@
 // served by candidate lists), iterations, density_err_mean_pct,
 // density_err_max_pct, neighbors_var (the variance of each particle's fluid +
 // boundary neighbour count, averaged over the steps: the paper's Fig. 4),
-// wall_s_per_sim_s, steps, particles, and cpu_ms_per_step (CPU time of all
-// threads per step: the figure to compare on a loaded machine).
+// wall_s_per_sim_s, steps, particles, cpu_ms_per_step (CPU time of all
+// threads per step: the figure to compare on a loaded machine), and heap_B,
+// candidates_B, factors_B (Simulation::memory_use at the end: all of it, the
+// candidate lists', the pair factors', bytes per fluid particle).
 #include <benchmark/benchmark.h>
 #include <time.h>
 
@@ -51,13 +57,16 @@ struct BenchConfig {
   std::string scene = std::string(VSLSPH_SOURCE_DIR) + "/scenes/dam_break_3d.json";
   double time_s = 0.1;
   std::vector<std::string> methods = {"wcsph", "pcisph", "iisph", "dfsph", "vslsph"};
+  double skin_fraction = -1;  ///< World::skin_fraction; negative: the simulation's default
 };
 
 template <int D>
-void run_method(benchmark::State& state, const Scene& scene, const std::string& method, double end_s) {
+void run_method(benchmark::State& state, const Scene& scene, const std::string& method, double end_s,
+                double skin_fraction) {
   for (auto _ : state) {
     state.PauseTiming();
     Simulation<D> sim(scene, method);
+    if (skin_fraction >= 0) sim.world().skin_fraction = Real(skin_fraction);
     state.ResumeTiming();
     long steps = 0, iterations = 0;
     double err_sum = 0, err_max = 0, var_sum = 0;
@@ -127,6 +136,12 @@ void run_method(benchmark::State& state, const Scene& scene, const std::string& 
     state.counters["ms_per_step"] = 1e3 * (wall_s - measure_s) / double(steps);
     // measure_s runs on one thread, so its wall time is its CPU time.
     state.counters["cpu_ms_per_step"] = 1e3 * (cpu_s - measure_s) / double(steps);
+    // The simulation's heap accounts at the end (Simulation::memory_use), bytes per fluid particle.
+    const MemoryUse heap = sim.memory_use();
+    const double per_particle = 1.0 / double(sim.world().fluid.size());
+    state.counters["heap_B"] = double(heap.total()) * per_particle;
+    state.counters["candidates_B"] = double(heap.candidate_lists) * per_particle;
+    state.counters["factors_B"] = double(heap.pair_factors) * per_particle;
     state.ResumeTiming();
   }
 }
@@ -149,10 +164,11 @@ int main(int argc, char** argv) {
   std::vector<char*> rest = {argv[0]};
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
-    if ((a == "--scene" || a == "--time" || a == "--methods") && i + 1 < argc) {
+    if ((a == "--scene" || a == "--time" || a == "--methods" || a == "--skin-fraction") && i + 1 < argc) {
       const std::string v = argv[++i];
       if (a == "--scene") config.scene = v;
       else if (a == "--time") config.time_s = std::stod(v);
+      else if (a == "--skin-fraction") config.skin_fraction = std::stod(v);
       else config.methods = split(v);
     } else {
       rest.push_back(argv[i]);
@@ -185,8 +201,8 @@ int main(int argc, char** argv) {
       run_scene.solver.params["smoothing_length"] = {{"mode", "variable"}};
     }
     auto* b = benchmark::RegisterBenchmark(name.c_str(), [run_scene, method, config](benchmark::State& st) {
-      if (run_scene.dimension == 2) run_method<2>(st, run_scene, method, config.time_s);
-      else run_method<3>(st, run_scene, method, config.time_s);
+      if (run_scene.dimension == 2) run_method<2>(st, run_scene, method, config.time_s, config.skin_fraction);
+      else run_method<3>(st, run_scene, method, config.time_s, config.skin_fraction);
     });
     b->Iterations(1)->Unit(benchmark::kSecond)->UseRealTime();
   }

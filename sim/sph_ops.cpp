@@ -101,8 +101,14 @@ void update_neighbors(World<D>& w) {
       w.search.find(f.x, f.h, w.boundary_grid, false, &w.boundary_neighbors);
     }
     w.neighbor_find_s += since(t0);
-    c.x_ref = f.x;
-    c.h_ref = f.h;
+    if (largest > 0) {
+      c.x_ref = f.x;
+      c.h_ref = f.h;
+    } else if (c.x_ref.capacity() + c.fluid.index.capacity() > 0) {
+      // No skins at all (skin_fraction 0): the paces above are never measured,
+      // so neither the reference state nor old candidates are kept.
+      c = typename World<D>::Candidates{};
+    }
     c.generation = w.storage_generation;
     c.uses = 1;
     ++w.neighbor_rebuilds;

@@ -412,6 +412,42 @@ TEST(NeighborSearch, CandidateListsStayExactWithFewFastParticles) {
               static_cast<unsigned long long>(w.neighbor_rebuilds), steps, candidates / exact);
 }
 
+// With no skin (World::skin_fraction 0) every step searches the grid for the
+// exact lists and keeps nothing of the candidates: not the lists of an earlier
+// build with skins, nor the reference positions and h.
+TEST(NeighborSearch, NoSkinKeepsNoCandidates) {
+  World<3> w;
+  std::mt19937 rng(13);
+  std::uniform_real_distribution<double> pos(0.0, 0.5), unit(-1.0, 1.0);
+  const std::size_t n = 1500;
+  w.fluid.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    for (int d = 0; d < 3; ++d) w.fluid.x[i][d] = pos(rng);
+    w.fluid.h[i] = 0.05 * (1 + 0.2 * unit(rng));
+  }
+  for (int k = 0; k < 200; ++k) w.boundary.x.push_back(Vec<3>(pos(rng), pos(rng), 0.0));
+  w.boundary.h.assign(w.boundary.x.size(), 0.05);
+  w.boundary_grid.build(w.boundary.x, w.boundary.h);
+  update_neighbors(w);  // with the default skins: candidates and their reference state
+  ASSERT_GT(w.candidates.fluid.total(), w.fluid_neighbors.total());
+  ASSERT_EQ(w.candidates.x_ref.size(), n);
+  w.skin_fraction = 0;
+  ++w.storage_generation;  // as a re-sort does: the lists built with skins end here
+  NeighborLists slow;
+  for (int step = 0; step < 5; ++step) {
+    for (std::size_t i = 0; i < n; ++i) w.fluid.x[i] += 1e-5 * Vec<3>(unit(rng), unit(rng), unit(rng));
+    const std::uint64_t before = w.neighbor_rebuilds;
+    update_neighbors(w);
+    EXPECT_EQ(w.neighbor_rebuilds, before + 1) << "no skin: every step is a grid search";
+    find_neighbors_brute_force<3>(w.fluid.x, w.fluid.h, w.fluid.x, w.fluid.h, true, &slow);
+    expect_same_sets(w.fluid_neighbors, slow);
+    find_neighbors_brute_force<3>(w.fluid.x, w.fluid.h, w.boundary.x, w.boundary.h, false, &slow);
+    ASSERT_EQ(w.boundary_neighbors.total(), slow.total()) << "step " << step;
+    EXPECT_EQ(w.candidates.fluid.index.capacity() + w.candidates.boundary.index.capacity(), 0u);
+    EXPECT_EQ(w.candidates.x_ref.capacity() + w.candidates.h_ref.capacity() + w.candidates.skin.capacity(), 0u);
+  }
+}
+
 // The lists are written into their own storage, in slices guessed from the
 // last build: one search and one output reused across builds whose counts jump
 // up (a slice overflows: the spill path), fall, and whose point count changes
