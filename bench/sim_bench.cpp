@@ -1,9 +1,13 @@
 // Neighbour search and one WCSPH step on the paper's 3D dam break (131328
-// fluid particles, support 4 r). Run: build/bench/sim_bench [--benchmark_filter=...]
+// fluid particles, support 4 r), and the search's rebuild on the same scene
+// under VSLSPH (variable h). Run: build/bench/sim_bench [--benchmark_filter=...]
 // Counters: particles, neighbours per particle, ns per particle (the time per
 // iteration divided by the particle count), for the step also the share of
 // steps that rebuilt the candidate lists and the neighbour-search ms per step.
 #include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <cstdlib>
 
 #include "sim/scene.h"
 #include "sim/simulation.h"
@@ -18,6 +22,19 @@ Simulation<3>& dam_break_3d() {
     auto* s = new Simulation<3>(load_scene(VSLSPH_SOURCE_DIR "/scenes/dam_break_3d.json"), "wcsph");
     FrameAccumulator acc;
     s->advance_to(0.1, &acc);
+    return s;
+  }();
+  return *sim;
+}
+
+// The same scene under VSLSPH after 0.1 s (or VSLSPH_BENCH_T seconds): each
+// particle's h from its density (h0 to 1.5 h0 allowed, the larger at the free
+// surface; 1.07 h0 at most at 0.1 s), as the variable-h search sees it.
+Simulation<3>& dam_break_3d_vslsph() {
+  static Simulation<3>* sim = [] {
+    auto* s = new Simulation<3>(load_scene(VSLSPH_SOURCE_DIR "/scenes/dam_break_3d.json"), "vslsph");
+    FrameAccumulator acc;
+    s->advance_to(std::getenv("VSLSPH_BENCH_T") ? std::atof(std::getenv("VSLSPH_BENCH_T")) : 0.1, &acc);
     return s;
   }();
   return *sim;
@@ -43,6 +60,56 @@ void BM_NeighborSearch3DRebuild(benchmark::State& state) {
   set_counters(state, w);
 }
 BENCHMARK(BM_NeighborSearch3DRebuild)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+
+// The rebuild on the VSLSPH state: variable h (counter: largest h over the smallest).
+void BM_NeighborSearch3DRebuildVariableH(benchmark::State& state) {
+  World<3>& w = dam_break_3d_vslsph().world();
+  for (auto _ : state) {
+    ++w.storage_generation;
+    update_neighbors(w);
+  }
+  set_counters(state, w);
+  const auto [smallest, largest] = std::minmax_element(w.fluid.h.begin(), w.fluid.h.end());
+  state.counters["h_max_over_min"] = *largest / *smallest;
+}
+BENCHMARK(BM_NeighborSearch3DRebuildVariableH)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+
+// The fluid grid's build and its candidate and exact lists alone, on the VSLSPH
+// state (its skins from a rebuild), with cells of half the smallest h (as
+// CellGrid::build chooses) and of half the largest h (the former rule, forced
+// through min_cell_size): the same points and skins in one process, the
+// storage sorted by each rule's cells first (as Simulation::step sorts it).
+// Counters: cell edge over the smallest h, candidates per particle.
+void run_fluid_search_variable_h(benchmark::State& state, bool half_largest) {
+  World<3>& w = dam_break_3d_vslsph().world();
+  const auto [lowest, highest] = std::minmax_element(w.fluid.h.begin(), w.fluid.h.end());
+  const Real smallest = *lowest, largest = *highest;  // (values: the sort below moves the elements)
+  const Real min_cell = half_largest ? largest / 2 : 0;
+  CellGrid<3> grid;
+  // Storage sorted by this rule's cells, as Simulation::step sorts it.
+  grid.build(w.fluid.x, w.fluid.h, min_cell);
+  const std::vector<Index> order = grid.sorted();
+  w.fluid.permute(order);
+  ++w.storage_generation;
+  update_neighbors(w);  // skins for the present state
+  const std::vector<Real>& skin = w.candidates.skin;
+  NeighborSearch<3> search;
+  NeighborLists candidates, exact;
+  for (auto _ : state) {
+    grid.build(w.fluid.x, w.fluid.h, min_cell, skin.empty() ? nullptr : &skin);
+    search.find_with_exact(w.fluid.x, w.fluid.h, grid, w.fluid.h, true, 0, &candidates, &exact,
+                           skin.empty() ? nullptr : &skin);
+  }
+  const double n = double(w.fluid.size());
+  state.counters["cell_over_min_h"] = grid.cell_size() / smallest;
+  state.counters["h_max_over_min"] = largest / smallest;
+  state.counters["candidates_per_particle"] = double(candidates.total()) / n;
+  state.counters["fluid_nbrs_per_particle"] = double(exact.total()) / n;
+}
+void BM_FluidSearch3DVariableHCellsOfSmallestH(benchmark::State& state) { run_fluid_search_variable_h(state, false); }
+void BM_FluidSearch3DVariableHCellsOfLargestH(benchmark::State& state) { run_fluid_search_variable_h(state, true); }
+BENCHMARK(BM_FluidSearch3DVariableHCellsOfSmallestH)->Unit(benchmark::kMillisecond)->MinTime(1.0);
+BENCHMARK(BM_FluidSearch3DVariableHCellsOfLargestH)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 
 // Exact lists straight from the grid (no skin): what a step of a fast flow pays.
 void BM_NeighborSearch3DExact(benchmark::State& state) {

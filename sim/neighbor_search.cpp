@@ -31,19 +31,27 @@ void CellGrid<D>::build(const VecArray<D>& x, const std::vector<Real>& h, Real m
     return;
   }
   Vec<D> lo = x[0], hi = x[0];
-  Real max_h = 0;
+  Real max_h = 0, min_h = std::numeric_limits<Real>::infinity();
   bool finite = true;
   for (std::size_t i = 0; i < n; ++i) {
     finite = finite && x[i].allFinite();
     lo = lo.cwiseMin(x[i]);
     hi = hi.cwiseMax(x[i]);
     max_h = std::max(max_h, h[i]);
+    min_h = std::min(min_h, h[i]);
   }
   if (!finite) throw std::runtime_error("neighbour search: a particle position is not finite (NaN or inf)");
   max_h_ = max_h;
-  // Cells of half the largest support: a query scans 5^D cells of (h/2)^D,
+  // Cells of half the smallest support: a query of that h scans 5^D cells of (h/2)^D,
   // (2.5 h)^D in all, instead of 3^D cells of h^D, (3 h)^D: 42% fewer candidates in 3D.
-  cell_size_ = std::max({max_h / 2, min_cell_size, Real(1e-9)});
+  // Most queries are of about the smallest h (VSLSPH's bulk sits at h0, its
+  // least with the default h_min_factor of 1); the few larger ones scan more,
+  // smaller cells. On VSLSPH's dam break at 0.4 s (h up to 1.055 h0) the fluid
+  // search took 5 % less than with half the largest h (sim_bench's
+  // FluidSearch3DVariableH; docs/benchmarks.md). At least a quarter of the
+  // largest h, so that a query spans at most about 11 cells per axis (9 for
+  // an exact query, 2 more for the largest margin).
+  cell_size_ = std::max({min_h / 2, max_h / 4, min_cell_size, Real(1e-9)});
   // A dense grid over a far-flung set would be huge: grow the cells until the
   // grid has at most a few cells per point. Queries stay correct for any edge.
   for (;;) {
@@ -93,8 +101,6 @@ void CellGrid<D>::build(const VecArray<D>& x, const std::vector<Real>& h, Real m
   // With one h for every point the table would hold max h wherever a point can
   // reach: skip it (a negative near_margin_ sends every query to max_h_). The
   // lists are the same, since only the per-point test decides membership.
-  Real min_h = max_h;
-  for (std::size_t i = 0; i < n; ++i) min_h = std::min(min_h, h[i]);
   if (min_h == max_h) {
     near_margin_ = -1;
     return;

@@ -5,7 +5,8 @@
 // 2023, "Symmetrical forces"): the relation is symmetric, so pair forces built
 // on it are equal and opposite. The paper calls grid search "not applicable" to
 // variable h; it is: particles are counting-sorted into a uniform grid whose
-// cell edge is half the largest support in the set, and each row of cells
+// cell edge is half the smallest support in the set (at least a quarter of
+// the largest), and each row of cells
 // along x is one contiguous run of the sorted positions. A query of radius r
 // reaches max(r, h_near) + margin, h_near the largest h of the points close
 // enough to reach its cell (a per-cell maximum, dilated once per build), so
@@ -87,7 +88,7 @@ struct alignas(64) ListBuffer {
 template <int D>
 class CellGrid {
  public:
-  /// Sorts x into cells of edge max(min_cell_size, max h / 2). With `skin`
+  /// Sorts x into cells of edge max(min h / 2, max h / 4, min_cell_size). With `skin`
   /// (m, one per point, each >= 0) every query's reach grows by the skin of
   /// the point tested (see for_each_near). Throws std::runtime_error if a
   /// position is not finite.
@@ -149,8 +150,9 @@ class CellGrid {
   /// With count_boxes: box_counts_[c'] the points in the cells below c' along
   /// every axis, c' over (dims + 1)^D; empty otherwise.
   std::vector<Index> box_counts_;
-  /// Per cell c, the largest h of any point within near_reach_cells_ cells of
-  /// c along every axis (m): every point that can reach a query point in c
+  /// Per cell c, the largest h of any point within R = floor((max h +
+  /// near_margin_) / cell edge) + 1 cells of c along every axis (m, build's
+  /// dilation): every point that can reach a query point in c
   /// with a margin up to near_margin_.
   /// In float, rounded up (a bound on the reach, not a distance: a query may
   /// scan one cell more, never fewer): half the bytes of the largest table.

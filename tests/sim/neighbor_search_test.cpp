@@ -302,6 +302,32 @@ void check_counted_boxes(unsigned seed) {
 TEST(NeighborSearch, CountedBoxesMatchBruteForce2D) { check_counted_boxes<2>(71); }
 TEST(NeighborSearch, CountedBoxesMatchBruteForce3D) { check_counted_boxes<3>(72); }
 
+// The cell edge is half the smallest h, at least a quarter of the largest: a
+// set whose h varies by 1.2x gets cells of its smallest h / 2, one whose h
+// varies 5x cells of max h / 4; the lists are brute force's either way, the
+// larger-h points reaching past their cells.
+// (Dense enough that the grid keeps those cells: it grows them past 4 cells a point.)
+template <int D>
+void check_cells_follow_smallest_h(unsigned seed) {
+  for (const auto& [h_lo, h_hi] : {std::pair<double, double>{0.10, 0.12}, {0.04, 0.20}}) {
+    VecArray<D> x;
+    std::vector<Real> h;
+    random_cloud<D>(D == 2 ? 1500 : 3000, h_lo, h_hi, seed, &x, &h);
+    const Real smallest = *std::min_element(h.begin(), h.end()), largest = *std::max_element(h.begin(), h.end());
+    CellGrid<D> grid;
+    grid.build(x, h);
+    EXPECT_DOUBLE_EQ(grid.cell_size(), std::max(smallest / 2, largest / 4)) << "h in " << h_lo << "-" << h_hi;
+    EXPECT_LT(grid.cell_size(), largest / 2 * 0.99) << "cells below half the largest h";
+    NeighborSearch<D> search;
+    NeighborLists fast, slow;
+    search.find(x, h, grid, true, &fast);
+    find_neighbors_brute_force<D>(x, h, x, h, true, &slow);
+    expect_same_sets(fast, slow);
+  }
+}
+TEST(NeighborSearch, CellsFollowTheSmallestH2D) { check_cells_follow_smallest_h<2>(81); }
+TEST(NeighborSearch, CellsFollowTheSmallestH3D) { check_cells_follow_smallest_h<3>(82); }
+
 TEST(NeighborSearch, RelationIsSymmetric) {
   VecArray<3> x;
   std::vector<Real> h;
