@@ -359,28 +359,44 @@ TEST(NeighborSearch, RejectsNonFinitePositions) {
 namespace vslsph {
 namespace {
 
+// The world of the update_neighbors tests: n fluid particles in a 0.5 m box, h
+// 0.05 m +-20 % (the caller draws them), over 200 wall particles on z = 0.
+void add_random_floor(std::mt19937* rng, World<3>* w) {
+  std::uniform_real_distribution<double> pos(0.0, 0.5);
+  for (int k = 0; k < 200; ++k) w->boundary.x.push_back(Vec<3>(pos(*rng), pos(*rng), 0.0));
+  w->boundary.h.assign(w->boundary.x.size(), 0.05);
+  w->boundary_grid.build(w->boundary.x, w->boundary.h);
+}
+void seed_random_world(std::mt19937* rng, std::size_t n, World<3>* w) {
+  std::uniform_real_distribution<double> pos(0.0, 0.5), unit(-1.0, 1.0);
+  w->fluid.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    for (int d = 0; d < 3; ++d) w->fluid.x[i][d] = pos(*rng);
+    w->fluid.h[i] = 0.05 * (1 + 0.2 * unit(*rng));
+  }
+  add_random_floor(rng, w);
+}
+
+// The step's fluid lists are brute force's sets, and its wall lists as many.
+void expect_brute_force_lists(const World<3>& w, int step) {
+  NeighborLists slow;
+  find_neighbors_brute_force<3>(w.fluid.x, w.fluid.h, w.fluid.x, w.fluid.h, true, &slow);
+  expect_same_sets(w.fluid_neighbors, slow);
+  find_neighbors_brute_force<3>(w.fluid.x, w.fluid.h, w.boundary.x, w.boundary.h, false, &slow);
+  ASSERT_EQ(w.boundary_neighbors.total(), slow.total()) << "step " << step;
+}
+
 // update_neighbors keeps Verlet candidate lists and filters them each step:
 // after random motions and changes of h the lists must still equal brute force.
 TEST(NeighborSearch, CandidateListsStayExactUnderMotion) {
   World<3> w;
   std::mt19937 rng(11);
-  std::uniform_real_distribution<double> pos(0.0, 0.5), unit(-1.0, 1.0);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
   const std::size_t n = 1500;
-  w.fluid.resize(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    for (int d = 0; d < 3; ++d) w.fluid.x[i][d] = pos(rng);
-    w.fluid.h[i] = 0.05 * (1 + 0.2 * unit(rng));
-  }
-  for (int k = 0; k < 200; ++k) w.boundary.x.push_back(Vec<3>(pos(rng), pos(rng), 0.0));
-  w.boundary.h.assign(w.boundary.x.size(), 0.05);
-  w.boundary_grid.build(w.boundary.x, w.boundary.h);
-  NeighborLists slow;
+  seed_random_world(&rng, n, &w);
   for (int step = 0; step < 40; ++step) {
     update_neighbors(w);
-    find_neighbors_brute_force<3>(w.fluid.x, w.fluid.h, w.fluid.x, w.fluid.h, true, &slow);
-    expect_same_sets(w.fluid_neighbors, slow);
-    find_neighbors_brute_force<3>(w.fluid.x, w.fluid.h, w.boundary.x, w.boundary.h, false, &slow);
-    ASSERT_EQ(w.boundary_neighbors.total(), slow.total()) << "step " << step;
+    ASSERT_NO_FATAL_FAILURE(expect_brute_force_lists(w, step));
     // Move every particle by up to 0.4 mm and let h drift, as a solver step would.
     for (std::size_t i = 0; i < n; ++i) {
       w.fluid.x[i] += 4e-4 * Vec<3>(unit(rng), unit(rng), unit(rng));
@@ -411,20 +427,14 @@ TEST(NeighborSearch, CandidateListsStayExactWithFewFastParticles) {
     const Real speed = i % 50 == 0 ? 1.0 : 0.05;
     w.fluid.v[i] = speed * Vec<3>(unit(rng), unit(rng), unit(rng)).normalized();
   }
-  for (int k = 0; k < 200; ++k) w.boundary.x.push_back(Vec<3>(pos(rng), pos(rng), 0.0));
-  w.boundary.h.assign(w.boundary.x.size(), 0.05);
-  w.boundary_grid.build(w.boundary.x, w.boundary.h);
-  NeighborLists slow;
+  add_random_floor(&rng, &w);
   const int steps = 60;
   double candidates = 0, exact = 0;
   for (int step = 0; step < steps; ++step) {
     update_neighbors(w);
     candidates += double(w.candidates.fluid.total());
     exact += double(w.fluid_neighbors.total());
-    find_neighbors_brute_force<3>(w.fluid.x, w.fluid.h, w.fluid.x, w.fluid.h, true, &slow);
-    expect_same_sets(w.fluid_neighbors, slow);
-    find_neighbors_brute_force<3>(w.fluid.x, w.fluid.h, w.boundary.x, w.boundary.h, false, &slow);
-    ASSERT_EQ(w.boundary_neighbors.total(), slow.total()) << "step " << step;
+    ASSERT_NO_FATAL_FAILURE(expect_brute_force_lists(w, step));
     for (std::size_t i = 0; i < n; ++i) {
       w.fluid.x[i] += dt * w.fluid.v[i];
       w.fluid.h[i] *= 1 + 0.001 * unit(rng);
@@ -444,31 +454,20 @@ TEST(NeighborSearch, CandidateListsStayExactWithFewFastParticles) {
 TEST(NeighborSearch, NoSkinKeepsNoCandidates) {
   World<3> w;
   std::mt19937 rng(13);
-  std::uniform_real_distribution<double> pos(0.0, 0.5), unit(-1.0, 1.0);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
   const std::size_t n = 1500;
-  w.fluid.resize(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    for (int d = 0; d < 3; ++d) w.fluid.x[i][d] = pos(rng);
-    w.fluid.h[i] = 0.05 * (1 + 0.2 * unit(rng));
-  }
-  for (int k = 0; k < 200; ++k) w.boundary.x.push_back(Vec<3>(pos(rng), pos(rng), 0.0));
-  w.boundary.h.assign(w.boundary.x.size(), 0.05);
-  w.boundary_grid.build(w.boundary.x, w.boundary.h);
+  seed_random_world(&rng, n, &w);
   update_neighbors(w);  // with the default skins: candidates and their reference state
   ASSERT_GT(w.candidates.fluid.total(), w.fluid_neighbors.total());
   ASSERT_EQ(w.candidates.x_ref.size(), n);
   w.skin_fraction = 0;
   ++w.storage_generation;  // as a re-sort does: the lists built with skins end here
-  NeighborLists slow;
   for (int step = 0; step < 5; ++step) {
     for (std::size_t i = 0; i < n; ++i) w.fluid.x[i] += 1e-5 * Vec<3>(unit(rng), unit(rng), unit(rng));
     const std::uint64_t before = w.neighbor_rebuilds;
     update_neighbors(w);
     EXPECT_EQ(w.neighbor_rebuilds, before + 1) << "no skin: every step is a grid search";
-    find_neighbors_brute_force<3>(w.fluid.x, w.fluid.h, w.fluid.x, w.fluid.h, true, &slow);
-    expect_same_sets(w.fluid_neighbors, slow);
-    find_neighbors_brute_force<3>(w.fluid.x, w.fluid.h, w.boundary.x, w.boundary.h, false, &slow);
-    ASSERT_EQ(w.boundary_neighbors.total(), slow.total()) << "step " << step;
+    ASSERT_NO_FATAL_FAILURE(expect_brute_force_lists(w, step));
     EXPECT_EQ(w.candidates.fluid.index.capacity() + w.candidates.boundary.index.capacity(), 0u);
     EXPECT_EQ(w.candidates.x_ref.capacity() + w.candidates.h_ref.capacity() + w.candidates.skin.capacity(), 0u);
   }
